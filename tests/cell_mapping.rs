@@ -83,7 +83,7 @@ fn cell_mapping_finds_the_coexisting_reference_attractors_and_their_basins_sum_t
     let cm = cell_map(&paper_case());
     let attractors = cm.attractors.as_ref().unwrap();
     let near = |p: &[f64; 2], q: [f64; 2]| (p[0] - q[0]).hypot(p[1] - q[1]) < 1e-6;
-    // shared/reference: period 2 through (0.34629, −0.25625) and (0.92853, −0.28096);
+    // tests/data/poincare_cycles.json: period 2 through (0.34629, −0.25625) and (0.92853, −0.28096);
     // period 1 through (−2.33650, 1.54263).
     let p2 = attractors
         .iter()

@@ -1,4 +1,4 @@
-//! The exact piecewise-analytic solver against dopri5, closed forms and the shared reference;
+//! The exact piecewise-analytic solver against dopri5, closed forms and the reference cycles of tests/data;
 //! Floquet multipliers.
 
 use std::alloc::{GlobalAlloc, Layout, System};
@@ -113,9 +113,8 @@ fn paper(omega: f64, zeta: f64) -> GearEquation {
 fn exact_agrees_with_dopri5_and_the_reference_on_every_case() {
     let text = std::fs::read_to_string(concat!(
         env!("CARGO_MANIFEST_DIR"),
-        "/../shared/reference/poincare_cycles.json"
+        "/tests/data/poincare_cycles.json"
     ))
-    .or_else(|_| std::fs::read_to_string("/work/shared/reference/poincare_cycles.json"))
     .expect("reference file");
     let cases: serde_json::Value = serde_json::from_str(&text).unwrap();
     let cases = cases.as_array().unwrap();
@@ -219,7 +218,7 @@ fn model(omega: f64, zeta: f64, fm: f64, fah: f64, stiffness: MeshStiffness) -> 
     }
 }
 
-/// DESIGN.md §4: constant stiffness, teeth never separate: after the transient
+/// the validation cases (docs/model.md): constant stiffness, teeth never separate: after the transient
 /// x = 1 + fm/k0 + A sin(Ωτ + φ − δ). The exact solver matches to 1e-12 (samples and extremes),
 /// and the Floquet multipliers are e^{(−ζ ± iωd)T}: modulus e^{−ζT}.
 #[test]
@@ -306,7 +305,7 @@ fn linear_limit_matches_its_closed_form_and_multipliers() {
     }
 }
 
-/// DESIGN.md §4: free flight in the dead zone with fm = fah = 0:
+/// the validation cases (docs/model.md): free flight in the dead zone with fm = fah = 0:
 /// x = x0 + v0 (1 − e^{−2ζτ})/(2ζ), and x0 + v0 τ at ζ = 0.
 #[test]
 fn free_flight_matches_its_closed_form() {

@@ -114,10 +114,9 @@ async fn simulation_of_the_paper_preset_at_omega_0_7_is_the_reference_period_2_c
     let reference: Value = serde_json::from_str(
         &std::fs::read_to_string(concat!(
             env!("CARGO_MANIFEST_DIR"),
-            "/../shared/reference/poincare_cycles.json"
+            "/tests/data/poincare_cycles.json"
         ))
-        .or_else(|_| std::fs::read_to_string("/work/shared/reference/poincare_cycles.json"))
-        .expect("shared/reference/poincare_cycles.json"),
+        .expect("tests/data/poincare_cycles.json"),
     )
     .unwrap();
     let case = reference

@@ -1,7 +1,7 @@
 //! The qualitative phenomena of the paper that geardyn must show on its preset
-//! (DESIGN.md §4), found with the sweep job from the initial state (0, 0), θ0 = 0.
+//! (the validation cases (docs/model.md)), found with the sweep job from the initial state (0, 0), θ0 = 0.
 //! The values were located by sweeps; each assertion is a property of the dynamics that an
-//! independent solver reproduces (see shared/reference for two of them).
+//! independent solver reproduces (see tests/data/poincare_cycles.json for two of them).
 
 use std::ops::ControlFlow;
 
@@ -97,7 +97,7 @@ fn damping_stabilises_the_motion() {
 #[test]
 fn attractors_coexist_at_the_paper_point() {
     // Ω = 0.7, ζ = 0.02: from (0, 0) a single-sided period-2 orbit; from the state of
-    // shared/reference a double-sided period-1 orbit.
+    // tests/data/poincare_cycles.json a double-sided period-1 orbit.
     let a = motions(SweepParameter::Omega, &[0.7], [0.0, 0.0]);
     let b = motions(SweepParameter::Omega, &[0.7], [-1.8361, -1.9504]);
     assert_eq!(

@@ -1,4 +1,4 @@
-//! Physics validation of the compute core (DESIGN.md §4): closed forms, the independent
+//! Physics validation of the compute core (the validation cases (docs/model.md)): closed forms, the independent
 //! reference cycles, convergence, events, Lyapunov exponents and guards.
 
 use std::ops::ControlFlow;
@@ -153,9 +153,9 @@ struct ReferenceCase {
 fn reference_cases() -> Vec<ReferenceCase> {
     let path = concat!(
         env!("CARGO_MANIFEST_DIR"),
-        "/../shared/reference/poincare_cycles.json"
+        "/tests/data/poincare_cycles.json"
     );
-    let text = std::fs::read_to_string(path).expect("shared/reference beside the checkout");
+    let text = std::fs::read_to_string(path).expect("tests/data/poincare_cycles.json");
     serde_json::from_str(&text).unwrap()
 }
 

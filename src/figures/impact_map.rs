@@ -18,7 +18,7 @@ struct Axis {
 }
 
 impl Axis {
-    /// `n` grid nodes over `range`, both ends included (DESIGN §1); cells are centred on the
+    /// `n` grid nodes over `range`, both ends included (docs/model.md §3); cells are centred on the
     /// nodes. A non-finite range is drawn as `[-1, 1]`, a zero-width one with unit cells.
     fn new(range: [f64; 2], n: usize) -> Axis {
         let [mut a, mut b] = range;

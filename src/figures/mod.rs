@@ -37,7 +37,7 @@ pub use simulation::{simulation_svg, SimulationFigure};
 use plotters::coord::Shift;
 use plotters::prelude::*;
 
-/// The impact states of DESIGN §1, in legend order.
+/// The impact states of docs/model.md §3, in legend order.
 pub const IMPACT_STATES: [&str; 4] = [
     "no-impact",
     "single-sided",

@@ -1,6 +1,6 @@
 //! The exact piecewise-analytic solver.
 //!
-//! Between events the equation of motion (DESIGN.md §1) is linear with constant
+//! Between events the equation of motion (docs/model.md §1) is linear with constant
 //! coefficients. With `u = x − c` (`c = 1` in drive-side contact, `−1` in back-side contact,
 //! `0` in the gap) and `κ = k` in contact, `κ = 0` in the gap,
 //!
