@@ -15,6 +15,7 @@ mod json;
 mod mesh_stiffness;
 pub mod ndjson;
 pub mod negotiate;
+mod principal;
 mod simulations;
 mod state;
 mod sweeps;
@@ -23,6 +24,7 @@ pub use error::{ApiError, Problem, StreamError, PROBLEM_JSON};
 pub use health::{Health, ServiceStatus, WorkTotals};
 pub use impact_maps::ImpactMapLine;
 pub use json::{parse as parse_json, ApiJson};
+pub use principal::Principal;
 pub use state::{AppState, Config};
 pub use sweeps::SweepLine;
 
