@@ -12,7 +12,7 @@ pub use impact_map::{
     impact_map, Attractor, ImpactCounts, ImpactMapMethod, ImpactMapResult, ImpactMapRow,
     ImpactMapSpec, ImpactMapStats, ImpactWindow,
 };
-pub use parallel::for_each_ordered;
+pub use parallel::{for_each_ordered, run_task};
 pub use simulation::{
     run_trajectory, simulate, RunSettings, SimulationResult, SimulationSpec, SimulationStats,
     Trajectory, TrajectoryOptions,

@@ -79,6 +79,25 @@ pub fn for_each_ordered<T: Send>(
     Ok(())
 }
 
+/// Runs one piece of sequential work (a continuation step, one trajectory) as a task on
+/// `pool` and waits for it. Job code calls this (and `for_each_ordered`) from its own
+/// thread, never from a pool thread: every computation of a job is then a pool task, which
+/// is what lets the pool share its threads fairly between jobs.
+pub fn run_task<T: Send>(
+    pool: &rayon::ThreadPool,
+    cancel: &Cancel,
+    task: impl FnOnce() -> Result<T, JobError> + Send,
+) -> Result<T, JobError> {
+    if cancel.is_cancelled() {
+        return Err(cancel.error());
+    }
+    let mut out = None;
+    // In place: the calling thread waits, and the task joins the pool's FIFO queue behind
+    // the tasks of other jobs.
+    pool.in_place_scope_fifo(|s| s.spawn_fifo(|_| out = Some(task())));
+    out.unwrap_or_else(|| Err(cancel.error()))
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
