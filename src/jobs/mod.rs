@@ -2,9 +2,9 @@
 //! points on a rayon pool the caller owns; results are emitted in index order and do not
 //! depend on the number of threads. Knows nothing of HTTP.
 
-pub mod cell_mapping;
 pub mod impact_map;
 mod parallel;
+mod run_settings;
 pub mod simulation;
 pub mod sweep;
 
@@ -13,9 +13,10 @@ pub use impact_map::{
     ImpactMapSpec, ImpactMapStats, ImpactWindow,
 };
 pub use parallel::{for_each_ordered, run_task};
+pub use run_settings::RunSettings;
 pub use simulation::{
-    run_trajectory, simulate, RunSettings, SimulationResult, SimulationSpec, SimulationStats,
-    Trajectory, TrajectoryOptions,
+    run_trajectory, simulate, SimulationResult, SimulationSpec, SimulationStats, Trajectory,
+    TrajectoryOptions,
 };
 pub use sweep::{sweep, SweepDirection, SweepParameter, SweepPoint, SweepSpec, SweepSummary};
 

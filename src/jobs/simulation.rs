@@ -2,96 +2,21 @@
 
 use std::time::Instant;
 
-use serde::{Deserialize, Serialize};
+use serde::Serialize;
 use utoipa::ToSchema;
 
+use super::run_settings::request_spec;
+use super::RunSettings;
 use super::{Cancel, JobError, Limits, WorkCounters};
 use crate::analysis::{
     amplitude_spectrum, detect_period, monodromy, Complex, ImpactState, Motion, Recorder,
     RecorderConfig, Spectrum, TimeSeries,
 };
 use crate::model::{GearEquation, GearPair, Problems};
-use crate::solve::{integrate, RunLimits, SolverMethod, SolverSettings, SolverStats, StopReason};
+use crate::solve::{integrate, RunLimits, SolverStats, StopReason};
 
 /// Samples per mesh period used for the spectrum (frequencies up to 16 Ω).
 pub const SPECTRUM_SAMPLES_PER_PERIOD: u32 = 32;
-
-/// The run settings shared by simulations, sweeps and impact maps.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct RunSettings {
-    pub transient_periods: u64,
-    pub record_periods: u64,
-    pub max_period: u32,
-    pub period_tolerance: f64,
-    pub solver: SolverSettings,
-}
-
-impl Default for RunSettings {
-    fn default() -> Self {
-        RunSettings {
-            transient_periods: 300,
-            record_periods: 64,
-            max_period: 32,
-            period_tolerance: 1e-6,
-            solver: SolverSettings::default(),
-        }
-    }
-}
-
-impl RunSettings {
-    /// Checks the settings (fields named at the top level of the request).
-    pub fn validate(&self, model: &GearPair, problems: &mut Problems) {
-        if self.record_periods == 0 {
-            problems.push("record_periods", "must be at least 1");
-        }
-        if self.max_period == 0 {
-            problems.push("max_period", "must be at least 1");
-        } else if u64::from(self.max_period) >= self.record_periods.max(1) {
-            problems.push(
-                "max_period",
-                format!(
-                    "must be below record_periods ({}) so that a period can be verified, got {}",
-                    self.record_periods, self.max_period
-                ),
-            );
-        }
-        if !(self.period_tolerance.is_finite()
-            && self.period_tolerance > 0.0
-            && self.period_tolerance <= 1.0)
-        {
-            problems.push(
-                "period_tolerance",
-                format!(
-                    "must satisfy 0 < period_tolerance ≤ 1, got {}",
-                    self.period_tolerance
-                ),
-            );
-        }
-        self.solver.validate("solver", problems);
-        if self.solver.method == SolverMethod::Exact && !model.stiffness.is_piecewise_constant() {
-            problems.push(
-                "solver.method",
-                "the exact solver needs a stiffness that is piecewise constant in time \
-                 (rectangular or constant): with a Fourier stiffness the equation between \
-                 events has time-varying coefficients and no closed-form solution; use dopri5",
-            );
-        }
-    }
-
-    /// Periods in one trajectory.
-    pub fn periods(&self) -> u64 {
-        self.transient_periods.saturating_add(self.record_periods)
-    }
-
-    pub fn check_limits(&self, limits: &Limits) -> Result<(), JobError> {
-        limits.check(
-            "transient_periods",
-            self.periods(),
-            limits.max_periods_per_trajectory,
-            "transient_periods + record_periods",
-        )
-    }
-}
 
 /// What to compute besides the Poincaré points and extremes.
 #[derive(Debug, Clone, Copy, Default, PartialEq)]
@@ -234,51 +159,21 @@ pub fn run_trajectory(
     Ok(t2)
 }
 
-/// `POST /v1/simulations`: one trajectory.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, ToSchema)]
-#[serde(default, deny_unknown_fields)]
-pub struct SimulationSpec {
-    /// The gear pair; every field defaults to the paper preset.
-    pub model: GearPair,
-    /// Initial state `[x0, v0]` at τ = 0. Default `[0, 0]`.
-    pub initial: [f64; 2],
-    /// Mesh periods integrated and discarded before the window. Default 300.
-    pub transient_periods: u64,
-    /// Mesh periods recorded and analysed (one Poincaré point each). Default 64; ≥ 1.
-    pub record_periods: u64,
-    /// Largest period (in mesh periods) that period detection looks for; below
-    /// record_periods. Default 32.
-    pub max_period: u32,
-    /// Distance in (x, v) within which a Poincaré point must return for a period to count.
-    /// Default 1e-6.
-    pub period_tolerance: f64,
-    /// The integrator. Default dopri5 at rtol = atol = 1e-9.
-    pub solver: SolverSettings,
-    /// Time-series / phase-portrait samples per mesh period over the window (0 = none).
-    /// Default 0.
-    pub samples_per_period: u32,
-    /// Whether to return the amplitude spectrum of x over the window. Default false.
-    pub spectrum: bool,
-    /// Whether to return the largest Lyapunov exponent. Default false (it is computed anyway
-    /// to classify a motion that is not periodic).
-    pub lyapunov: bool,
-}
-
-impl Default for SimulationSpec {
-    fn default() -> Self {
-        let rs = RunSettings::default();
-        SimulationSpec {
-            model: GearPair::default(),
-            initial: [0.0, 0.0],
-            transient_periods: rs.transient_periods,
-            record_periods: rs.record_periods,
-            max_period: rs.max_period,
-            period_tolerance: rs.period_tolerance,
-            solver: rs.solver,
-            samples_per_period: 0,
-            spectrum: false,
-            lyapunov: false,
-        }
+request_spec! {
+    /// `POST /v1/simulations`: one trajectory.
+    pub struct SimulationSpec {
+        /// The gear pair; every field defaults to the paper preset.
+        pub model: GearPair = GearPair::default(),
+        /// Initial state `[x0, v0]` at τ = 0. Default `[0, 0]`.
+        pub initial: [f64; 2] = [0.0, 0.0],
+        /// Time-series / phase-portrait samples per mesh period over the window (0 = none).
+        /// Default 0.
+        pub samples_per_period: u32 = 0,
+        /// Whether to return the amplitude spectrum of x over the window. Default false.
+        pub spectrum: bool = false,
+        /// Whether to return the largest Lyapunov exponent. Default false (it is computed anyway
+        /// to classify a motion that is not periodic).
+        pub lyapunov: bool = false,
     }
 }
 
@@ -329,16 +224,6 @@ pub struct SimulationResult {
 }
 
 impl SimulationSpec {
-    pub fn run_settings(&self) -> RunSettings {
-        RunSettings {
-            transient_periods: self.transient_periods,
-            record_periods: self.record_periods,
-            max_period: self.max_period,
-            period_tolerance: self.period_tolerance,
-            solver: self.solver,
-        }
-    }
-
     /// Checks the request against the model's ranges and the service's limits.
     pub fn validate(&self, limits: &Limits) -> Result<(), JobError> {
         let mut problems = Problems::default();

@@ -6,13 +6,12 @@ use std::time::Instant;
 use serde::{Deserialize, Serialize};
 use utoipa::ToSchema;
 
-use super::simulation::{
-    check_initial, run_trajectory, RunSettings, Trajectory, TrajectoryOptions,
-};
+use super::run_settings::request_spec;
+use super::simulation::{check_initial, run_trajectory, Trajectory, TrajectoryOptions};
 use super::{for_each_ordered, Cancel, JobError, Limits, WorkCounters};
 use crate::analysis::{ImpactState, Motion};
 use crate::model::{GearPair, MeshStiffness, Problems};
-use crate::solve::{SolverSettings, SolverStats};
+use crate::solve::SolverStats;
 
 /// The parameter a sweep varies.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, ToSchema)]
@@ -80,57 +79,26 @@ pub enum SweepDirection {
     Both,
 }
 
-/// `POST /v1/sweeps`: a bifurcation sweep of one parameter.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, ToSchema)]
-#[serde(default, deny_unknown_fields)]
-pub struct SweepSpec {
-    /// The gear pair at which the other parameters stay; defaults to the paper preset.
-    pub model: GearPair,
-    /// The parameter varied. Default `omega`.
-    pub parameter: SweepParameter,
-    /// First value. Default 0.7.
-    pub start: f64,
-    /// Last value. Default 1.7.
-    pub stop: f64,
-    /// Number of values, evenly spaced with both ends included; ≥ 1. Default 101.
-    pub points: u64,
-    /// Each point starts from the previous point's final state (in sequence) instead of
-    /// from `initial` (in parallel). Default false.
-    pub continuation: bool,
-    /// `up` (default), `down` or `both`.
-    pub direction: SweepDirection,
-    /// Initial state `[x0, v0]` (of every point, or of the first with continuation). Default `[0, 0]`.
-    pub initial: [f64; 2],
-    /// Mesh periods discarded at each point. Default 300.
-    pub transient_periods: u64,
-    /// Mesh periods recorded at each point. Default 64.
-    pub record_periods: u64,
-    /// Largest period period detection looks for; below record_periods. Default 32.
-    pub max_period: u32,
-    /// Return distance for period detection. Default 1e-6.
-    pub period_tolerance: f64,
-    /// The integrator. Default dopri5 at 1e-9.
-    pub solver: SolverSettings,
-}
-
-impl Default for SweepSpec {
-    fn default() -> Self {
-        let rs = RunSettings::default();
-        SweepSpec {
-            model: GearPair::default(),
-            parameter: SweepParameter::Omega,
-            start: 0.7,
-            stop: 1.7,
-            points: 101,
-            continuation: false,
-            direction: SweepDirection::Up,
-            initial: [0.0, 0.0],
-            transient_periods: rs.transient_periods,
-            record_periods: rs.record_periods,
-            max_period: rs.max_period,
-            period_tolerance: rs.period_tolerance,
-            solver: rs.solver,
-        }
+request_spec! {
+    /// `POST /v1/sweeps`: a bifurcation sweep of one parameter.
+    pub struct SweepSpec {
+        /// The gear pair at which the other parameters stay; defaults to the paper preset.
+        pub model: GearPair = GearPair::default(),
+        /// The parameter varied. Default `omega`.
+        pub parameter: SweepParameter = SweepParameter::Omega,
+        /// First value. Default 0.7.
+        pub start: f64 = 0.7,
+        /// Last value. Default 1.7.
+        pub stop: f64 = 1.7,
+        /// Number of values, evenly spaced with both ends included; ≥ 1. Default 101.
+        pub points: u64 = 101,
+        /// Each point starts from the previous point's final state (in sequence) instead of
+        /// from `initial` (in parallel). Default false.
+        pub continuation: bool = false,
+        /// `up` (default), `down` or `both`.
+        pub direction: SweepDirection = SweepDirection::Up,
+        /// Initial state `[x0, v0]` (of every point, or of the first with continuation). Default `[0, 0]`.
+        pub initial: [f64; 2] = [0.0, 0.0],
     }
 }
 
@@ -174,16 +142,6 @@ pub struct SweepSummary {
 }
 
 impl SweepSpec {
-    pub fn run_settings(&self) -> RunSettings {
-        RunSettings {
-            transient_periods: self.transient_periods,
-            record_periods: self.record_periods,
-            max_period: self.max_period,
-            period_tolerance: self.period_tolerance,
-            solver: self.solver,
-        }
-    }
-
     /// Lines in the stream.
     pub fn total_points(&self) -> u64 {
         match self.direction {

@@ -1,16 +1,13 @@
-//! Impact states (and basins) over a grid of initial states.
-
-use std::ops::ControlFlow;
-use std::time::Instant;
+//! The impact-map request and its results (what both methods share).
 
 use serde::{Deserialize, Serialize};
 use utoipa::ToSchema;
 
-use super::simulation::{run_trajectory, RunSettings, TrajectoryOptions};
-use super::{for_each_ordered, Cancel, JobError, Limits, WorkCounters};
 use crate::analysis::{ImpactState, Motion};
-use crate::model::{GearEquation, GearPair, Problems};
-use crate::solve::{SolverSettings, SolverStats};
+use crate::jobs::run_settings::request_spec;
+use crate::jobs::{JobError, Limits};
+use crate::model::{GearPair, Problems};
+use crate::solve::SolverStats;
 
 /// How the grid is classified.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize, ToSchema)]
@@ -34,68 +31,36 @@ pub enum ImpactWindow {
     Whole,
 }
 
-/// `POST /v1/impact-maps`: impact states over a grid of initial states `(x0, v0)`.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, ToSchema)]
-#[serde(default, deny_unknown_fields)]
-pub struct ImpactMapSpec {
-    /// The gear pair; defaults to the paper preset.
-    pub model: GearPair,
-    /// Range of x0 `[min, max]`, both ends are grid nodes. Default `[-2, 2]`.
-    pub x_range: [f64; 2],
-    /// Range of v0 `[min, max]`, both ends are grid nodes. Default `[-2, 1]`.
-    pub v_range: [f64; 2],
-    /// Grid nodes `[nx, ny]` along x0 and v0, each ≥ 1. Default `[100, 100]`.
-    pub grid: [u64; 2],
-    /// `direct` (default) or `cell-mapping`.
-    pub method: ImpactMapMethod,
-    /// `steady-state` (default) or `whole`.
-    pub window: ImpactWindow,
-    /// Cell mapping: how far the cell space extends beyond the grid, as a fraction of each
-    /// range on each side (0 = Hsu's plain box). Attractors outside the grid — the paper's
-    /// double-sided period-1 orbit crosses the section at v ≈ 1.54, above v_range — are then
-    /// still found instead of being lost to the sink. 0 ≤ margin ≤ 2; default 0.5.
-    pub margin: f64,
-    /// Cell mapping: mesh periods per map step (the cell map is this iterate of the
-    /// one-period map). More periods per step mean fewer roundings to cell centres on the
-    /// way to an attractor, so sharper basins, at proportional cost. 1 ≤ map_periods ≤ 16;
-    /// default 4 (on the paper's case, 1 agrees with the direct map on 94% of the cells, 4 on 95%).
-    pub map_periods: u32,
-    /// Cell mapping: dopri5 tolerance (rtol = atol) of the cell images. An image only has to
-    /// land in the right cell, so it needs far less accuracy than an attractor; the
-    /// attractors themselves are integrated with `solver`. 1e-12 ≤ map_tolerance ≤ 1e-3;
-    /// default 1e-6. (With `solver.method = "exact"` the images are exact.)
-    pub map_tolerance: f64,
-    /// Mesh periods discarded from each node. Default 300.
-    pub transient_periods: u64,
-    /// Mesh periods recorded from each node. Default 64.
-    pub record_periods: u64,
-    /// Largest period period detection looks for; below record_periods. Default 32.
-    pub max_period: u32,
-    /// Return distance for period detection. Default 1e-6.
-    pub period_tolerance: f64,
-    /// The integrator. Default dopri5 at 1e-9.
-    pub solver: SolverSettings,
-}
-
-impl Default for ImpactMapSpec {
-    fn default() -> Self {
-        let rs = RunSettings::default();
-        ImpactMapSpec {
-            model: GearPair::default(),
-            x_range: [-2.0, 2.0],
-            v_range: [-2.0, 1.0],
-            grid: [100, 100],
-            method: ImpactMapMethod::Direct,
-            window: ImpactWindow::SteadyState,
-            margin: 0.5,
-            map_periods: 4,
-            map_tolerance: 1e-6,
-            transient_periods: rs.transient_periods,
-            record_periods: rs.record_periods,
-            max_period: rs.max_period,
-            period_tolerance: rs.period_tolerance,
-            solver: rs.solver,
-        }
+request_spec! {
+    /// `POST /v1/impact-maps`: impact states over a grid of initial states `(x0, v0)`.
+    pub struct ImpactMapSpec {
+        /// The gear pair; defaults to the paper preset.
+        pub model: GearPair = GearPair::default(),
+        /// Range of x0 `[min, max]`, both ends are grid nodes. Default `[-2, 2]`.
+        pub x_range: [f64; 2] = [-2.0, 2.0],
+        /// Range of v0 `[min, max]`, both ends are grid nodes. Default `[-2, 1]`.
+        pub v_range: [f64; 2] = [-2.0, 1.0],
+        /// Grid nodes `[nx, ny]` along x0 and v0, each ≥ 1. Default `[100, 100]`.
+        pub grid: [u64; 2] = [100, 100],
+        /// `direct` (default) or `cell-mapping`.
+        pub method: ImpactMapMethod = ImpactMapMethod::Direct,
+        /// `steady-state` (default) or `whole`.
+        pub window: ImpactWindow = ImpactWindow::SteadyState,
+        /// Cell mapping: how far the cell space extends beyond the grid, as a fraction of each
+        /// range on each side (0 = Hsu's plain box). Attractors outside the grid — the paper's
+        /// double-sided period-1 orbit crosses the section at v ≈ 1.54, above v_range — are then
+        /// still found instead of being lost to the sink. 0 ≤ margin ≤ 2; default 0.5.
+        pub margin: f64 = 0.5,
+        /// Cell mapping: mesh periods per map step (the cell map is this iterate of the
+        /// one-period map). More periods per step mean fewer roundings to cell centres on the
+        /// way to an attractor, so sharper basins, at proportional cost. 1 ≤ map_periods ≤ 16;
+        /// default 4 (on the paper's case, 1 agrees with the direct map on 94% of the cells, 4 on 95%).
+        pub map_periods: u32 = 4,
+        /// Cell mapping: dopri5 tolerance (rtol = atol) of the cell images. An image only has to
+        /// land in the right cell, so it needs far less accuracy than an attractor; the
+        /// attractors themselves are integrated with `solver`. 1e-12 ≤ map_tolerance ≤ 1e-3;
+        /// default 1e-6. (With `solver.method = "exact"` the images are exact.)
+        pub map_tolerance: f64 = 1e-6,
     }
 }
 
@@ -232,16 +197,6 @@ pub fn grid_nodes(range: [f64; 2], n: u64) -> Vec<f64> {
 }
 
 impl ImpactMapSpec {
-    pub fn run_settings(&self) -> RunSettings {
-        RunSettings {
-            transient_periods: self.transient_periods,
-            record_periods: self.record_periods,
-            max_period: self.max_period,
-            period_tolerance: self.period_tolerance,
-            solver: self.solver,
-        }
-    }
-
     /// Cell mapping's cell space along x0 and v0: (cells, offset of the grid's first node).
     pub fn cell_space(&self) -> ((usize, usize), (usize, usize)) {
         let axis = |r: [f64; 2], n: u64| {
@@ -348,100 +303,4 @@ impl ImpactMapSpec {
         self.validate(limits)?;
         Ok(self.model.resolved()?)
     }
-}
-
-/// Runs an impact map, handing each finished row to `on_row` in order (for streaming);
-/// the rows are also kept in the result unless `keep_rows` is false.
-pub fn impact_map(
-    spec: &ImpactMapSpec,
-    limits: &Limits,
-    pool: &rayon::ThreadPool,
-    cancel: &Cancel,
-    counters: &WorkCounters,
-    keep_rows: bool,
-    on_row: impl FnMut(&ImpactMapRow) -> ControlFlow<()> + Send,
-) -> Result<ImpactMapResult, JobError> {
-    let model = spec.prepare(limits)?;
-    let eq = model.equation();
-    match spec.method {
-        ImpactMapMethod::Direct => direct(spec, &eq, pool, cancel, counters, keep_rows, on_row),
-        ImpactMapMethod::CellMapping => {
-            super::cell_mapping::cell_mapping(spec, &eq, pool, cancel, counters, keep_rows, on_row)
-        }
-    }
-}
-
-/// Every node integrated through its transient.
-fn direct(
-    spec: &ImpactMapSpec,
-    eq: &GearEquation,
-    pool: &rayon::ThreadPool,
-    cancel: &Cancel,
-    counters: &WorkCounters,
-    keep_rows: bool,
-    mut on_row: impl FnMut(&ImpactMapRow) -> ControlFlow<()> + Send,
-) -> Result<ImpactMapResult, JobError> {
-    let started = Instant::now();
-    let rs = spec.run_settings();
-    let [nx, ny] = spec.grid;
-    let x0 = grid_nodes(spec.x_range, nx);
-    let v0 = grid_nodes(spec.v_range, ny);
-    let opts = TrajectoryOptions {
-        extremes_over_whole_run: spec.window == ImpactWindow::Whole,
-        ..TrajectoryOptions::default()
-    };
-    let mut counts = ImpactCounts::default();
-    let mut solver = SolverStats::default();
-    let mut rows = Vec::new();
-    let mut current = ImpactMapRow::empty(0, v0[0], nx as usize);
-    let nodes = (nx * ny) as usize;
-    for_each_ordered(
-        pool,
-        nodes,
-        cancel,
-        |k| {
-            let (i, j) = (k % nx as usize, k / nx as usize);
-            let t = run_trajectory(eq, &rs, [x0[i], v0[j]], opts, cancel)?;
-            counters.add(1, rs.periods());
-            Ok(t)
-        },
-        |k, t| {
-            counts.add(t.impact);
-            solver += t.stats;
-            current.impact.push(t.impact);
-            current.period.push(match t.motion {
-                Motion::Periodic { period } => Some(period),
-                _ => None,
-            });
-            if current.impact.len() == nx as usize {
-                let j = k / nx as usize;
-                let next_v = v0.get(j + 1).copied().unwrap_or(0.0);
-                let row = std::mem::replace(
-                    &mut current,
-                    ImpactMapRow::empty(j as u64 + 1, next_v, nx as usize),
-                );
-                let flow = on_row(&row);
-                if keep_rows {
-                    rows.push(row);
-                }
-                return flow;
-            }
-            ControlFlow::Continue(())
-        },
-    )?;
-    Ok(ImpactMapResult {
-        x0,
-        v0,
-        rows,
-        counts,
-        attractors: None,
-        sink_fraction: None,
-        stats: ImpactMapStats {
-            cells: spec.cells(),
-            trajectories: spec.cells(),
-            map_evaluations: 0,
-            solver,
-            elapsed_ms: started.elapsed().as_secs_f64() * 1e3,
-        },
-    })
 }

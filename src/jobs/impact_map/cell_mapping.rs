@@ -5,14 +5,14 @@
 use std::ops::ControlFlow;
 use std::time::Instant;
 
-use super::impact_map::{
+use super::spec::{
     grid_nodes, Attractor, ImpactCounts, ImpactMapResult, ImpactMapRow, ImpactMapSpec,
     ImpactMapStats,
 };
-use super::simulation::{run_trajectory, TrajectoryOptions};
-use super::{for_each_ordered, Cancel, JobError, WorkCounters};
 use crate::analysis::cell_mapping::{unravel, SINK};
 use crate::analysis::Motion;
+use crate::jobs::simulation::{run_trajectory, TrajectoryOptions};
+use crate::jobs::{for_each_ordered, Cancel, JobError, WorkCounters};
 use crate::model::GearEquation;
 use crate::solve::{integrate, Observer, RunLimits, SolverSettings, SolverStats, StopReason};
 
@@ -45,7 +45,7 @@ fn set_distance(a: &[[f64; 2]], b: &[[f64; 2]]) -> f64 {
 /// Whether two integrated periodic groups are the same attractor: the same kind of motion
 /// and Poincaré sets within `tol` of each other (periodic), or within a coarser 0.05 for
 /// motions that are not periodic (their clouds only overlap statistically).
-fn same_attractor(a: &super::Trajectory, b: &super::Trajectory, tol: f64) -> bool {
+fn same_attractor(a: &crate::jobs::Trajectory, b: &crate::jobs::Trajectory, tol: f64) -> bool {
     match (a.motion, b.motion) {
         (Motion::Periodic { period: p }, Motion::Periodic { period: q }) if p == q => {
             let p = p as usize;

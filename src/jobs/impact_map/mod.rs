@@ -1,0 +1,39 @@
+//! Impact states (and basins) over a grid of initial states: the request and its results
+//! (`spec`), and the two ways of computing them, `direct` and `cell_mapping`, which share
+//! the types of `spec` and nothing else.
+
+mod cell_mapping;
+mod direct;
+mod spec;
+
+use std::ops::ControlFlow;
+
+pub use spec::{
+    grid_nodes, Attractor, ImpactCounts, ImpactMapMethod, ImpactMapResult, ImpactMapRow,
+    ImpactMapSpec, ImpactMapStats, ImpactWindow,
+};
+
+use super::{Cancel, JobError, Limits, WorkCounters};
+
+/// Runs an impact map, handing each finished row to `on_row` in order (for streaming);
+/// the rows are also kept in the result unless `keep_rows` is false.
+pub fn impact_map(
+    spec: &ImpactMapSpec,
+    limits: &Limits,
+    pool: &rayon::ThreadPool,
+    cancel: &Cancel,
+    counters: &WorkCounters,
+    keep_rows: bool,
+    on_row: impl FnMut(&ImpactMapRow) -> ControlFlow<()> + Send,
+) -> Result<ImpactMapResult, JobError> {
+    let model = spec.prepare(limits)?;
+    let eq = model.equation();
+    match spec.method {
+        ImpactMapMethod::Direct => {
+            direct::direct(spec, &eq, pool, cancel, counters, keep_rows, on_row)
+        }
+        ImpactMapMethod::CellMapping => {
+            cell_mapping::cell_mapping(spec, &eq, pool, cancel, counters, keep_rows, on_row)
+        }
+    }
+}
