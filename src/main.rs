@@ -23,13 +23,24 @@ struct Cli {
     /// Threads of the compute pool; 0 = one per core.
     #[arg(long, env = "GEARDYN_THREADS", default_value_t = 0)]
     threads: usize,
-    /// Jobs computed at once; more are answered 503 with Retry-After.
+    /// Jobs admitted at once (their tasks share the compute pool fairly); more are
+    /// answered 503 with Retry-After.
     #[arg(long, env = "GEARDYN_MAX_CONCURRENT_JOBS", default_value_t = Config::default().max_concurrent_jobs)]
     max_concurrent_jobs: usize,
+    /// Total work of the admitted jobs, trajectory-periods; past it new jobs get 503.
+    #[arg(long, env = "GEARDYN_MAX_INFLIGHT_WORK", default_value_t = Config::default().max_inflight_work)]
+    max_inflight_work: u64,
+    /// Total output memory the admitted jobs may hold (results and figures built whole,
+    /// stream buffers), MiB; past it new jobs get 503.
+    #[arg(long, env = "GEARDYN_MAX_INFLIGHT_MEMORY_MB", default_value_t = Config::default().max_inflight_memory_bytes >> 20)]
+    max_inflight_memory_mb: u64,
+    /// A stream whose client reads nothing for this long has its job cancelled, seconds.
+    #[arg(long, env = "GEARDYN_STALL_TIMEOUT_S", default_value_t = Config::default().stall_timeout_s)]
+    stall_timeout_s: u64,
     /// Largest request body, bytes (413 over it).
     #[arg(long, env = "GEARDYN_MAX_BODY_BYTES", default_value_t = Config::default().max_body_bytes)]
     max_body_bytes: usize,
-    /// Wall-time limit of one job, milliseconds (503 past it).
+    /// Wall-time limit of one job from its first task's start, milliseconds (503 past it).
     #[arg(long, env = "GEARDYN_TIME_LIMIT_MS", default_value_t = Config::default().time_limit_ms)]
     time_limit_ms: u64,
     /// Retry-After sent with 503 when all job slots are busy, seconds.
@@ -47,9 +58,13 @@ struct Cli {
     /// Largest number of grid nodes nx·ny in an impact map (422 over it).
     #[arg(long, env = "GEARDYN_MAX_GRID_CELLS", default_value_t = Limits::default().max_grid_cells)]
     max_grid_cells: u64,
-    /// Largest number of time-series samples in a simulation (422 over it).
+    /// Largest number of time-series or spectrum samples in a simulation (422 over it).
     #[arg(long, env = "GEARDYN_MAX_SAMPLES", default_value_t = Limits::default().max_samples)]
     max_samples: u64,
+    /// Largest number of Poincaré points in one response, e.g. a sweep's points ×
+    /// record_periods (422 over it).
+    #[arg(long, env = "GEARDYN_MAX_OUTPUT_POINTS", default_value_t = Limits::default().max_output_points)]
+    max_output_points: u64,
     #[command(subcommand)]
     command: Option<Command>,
 }
@@ -66,6 +81,9 @@ impl Cli {
         Config {
             threads: self.threads,
             max_concurrent_jobs: self.max_concurrent_jobs.max(1),
+            max_inflight_work: self.max_inflight_work,
+            max_inflight_memory_bytes: self.max_inflight_memory_mb.saturating_mul(1 << 20),
+            stall_timeout_s: self.stall_timeout_s.max(1),
             max_body_bytes: self.max_body_bytes,
             time_limit_ms: self.time_limit_ms,
             retry_after_s: self.retry_after_s,
@@ -75,7 +93,9 @@ impl Cli {
                 max_sweep_points: self.max_sweep_points,
                 max_grid_cells: self.max_grid_cells,
                 max_samples: self.max_samples,
+                max_output_points: self.max_output_points,
             },
+            test_hooks: Default::default(),
         }
     }
 }

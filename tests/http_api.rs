@@ -806,7 +806,11 @@ async fn the_binary_lists_its_settings_checks_health_and_stops_on_sigterm() {
         "GEARDYN_MAX_PERIODS=] [default: 200000]",
         "GEARDYN_MAX_WORK=] [default: 50000000]",
         "GEARDYN_TIME_LIMIT_MS=] [default: 600000]",
-        "GEARDYN_MAX_CONCURRENT_JOBS=] [default: 4]",
+        "GEARDYN_MAX_CONCURRENT_JOBS=] [default: 64]",
+        "GEARDYN_MAX_INFLIGHT_WORK=] [default: 200000000]",
+        "GEARDYN_MAX_INFLIGHT_MEMORY_MB=] [default: 512]",
+        "GEARDYN_STALL_TIMEOUT_S=] [default: 60]",
+        "GEARDYN_MAX_OUTPUT_POINTS=] [default: 2000000]",
     ] {
         assert!(help.contains(setting), "--help lists {setting}:\n{help}");
     }

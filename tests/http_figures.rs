@@ -65,12 +65,39 @@ async fn simulation_figure_marks_every_poincare_point_twice() {
 }
 
 #[tokio::test]
-async fn sweep_figure_plots_every_poincare_x_of_every_point() {
+async fn sweep_figure_plots_every_distinct_poincare_x_of_every_point() {
     let (base, client) = start().await;
     let body = json!({"start": 0.7, "stop": 1.7, "points": 6, "transient_periods": 100,
                       "record_periods": 20, "max_period": 8});
-    let svg = post_svg(&client, format!("{base}/v1/sweeps"), body).await;
-    assert_eq!(circles(&svg), 6 * 20);
+    let svg = post_svg(&client, format!("{base}/v1/sweeps"), body.clone()).await;
+    // The same sweep as NDJSON: one mark per point and distinct x (to the figure's 1e-3;
+    // a period-p point repeats its p values, chaos gives up to record_periods).
+    let text = client
+        .post(format!("{base}/v1/sweeps"))
+        .json(&body)
+        .send()
+        .await
+        .unwrap()
+        .text()
+        .await
+        .unwrap();
+    let mut expected = 0;
+    for line in text.lines() {
+        let v: Value = serde_json::from_str(line).unwrap();
+        if v["type"] == "point" {
+            let mut xs: Vec<i64> = v["poincare"]
+                .as_array()
+                .unwrap()
+                .iter()
+                .map(|q| (q[0].as_f64().unwrap() / 1e-3).round() as i64)
+                .collect();
+            xs.sort();
+            xs.dedup();
+            expected += xs.len();
+        }
+    }
+    assert!(expected > 6, "some motion is not period 1");
+    assert_eq!(circles(&svg), expected);
     assert!(svg.contains("Ω"));
     for state in ["single-sided", "double-sided"] {
         assert!(svg.contains(state), "legend lists {state}");

@@ -75,8 +75,11 @@ pub enum ApiError {
     OverLimit { field: String, detail: String },
     /// The body is over `max_body_bytes`: 413.
     BodyTooLarge { limit: usize },
-    /// `max_concurrent_jobs` jobs are running: 503 with Retry-After.
-    Overloaded { limit: usize, retry_after_s: u64 },
+    /// The service is at its capacity (jobs, in-flight work or memory): 503 with
+    /// Retry-After; `detail` says which bound was reached.
+    Overloaded { detail: String, retry_after_s: u64 },
+    /// The job was cancelled for a reason other than shutdown (stalled reader, deleted).
+    Cancelled { detail: String },
     /// The service is shutting down (new job, or a running job cancelled by it): 503.
     ShuttingDown,
     /// The job ran past the time limit: 503 (without Retry-After: the same request would
@@ -108,6 +111,9 @@ impl From<JobError> for ApiError {
             JobError::Cancelled => ApiError::ShuttingDown,
             JobError::TimedOut { limit_ms } => ApiError::TimedOut { limit_ms },
             JobError::Integration { t, reason } => ApiError::Integration { t, reason },
+            JobError::Internal(d) => {
+                ApiError::Internal(format!("the computation failed unexpectedly: {d}"))
+            }
         }
     }
 }
@@ -121,9 +127,10 @@ impl ApiError {
                 StatusCode::UNPROCESSABLE_ENTITY
             }
             ApiError::BodyTooLarge { .. } => StatusCode::PAYLOAD_TOO_LARGE,
-            ApiError::Overloaded { .. } | ApiError::ShuttingDown | ApiError::TimedOut { .. } => {
-                StatusCode::SERVICE_UNAVAILABLE
-            }
+            ApiError::Overloaded { .. }
+            | ApiError::ShuttingDown
+            | ApiError::TimedOut { .. }
+            | ApiError::Cancelled { .. } => StatusCode::SERVICE_UNAVAILABLE,
             ApiError::NotFound { .. } => StatusCode::NOT_FOUND,
             ApiError::MethodNotAllowed { .. } => StatusCode::METHOD_NOT_ALLOWED,
             ApiError::Other { status, .. } => *status,
@@ -172,12 +179,16 @@ impl ApiError {
                 format!("the request body is over this service's limit of {limit} bytes"),
                 vec![],
             ),
-            ApiError::Overloaded { limit, .. } => (
+            ApiError::Overloaded { detail, .. } => (
                 "overloaded",
                 "Service busy",
-                format!(
-                    "this service computes at most {limit} jobs at once and all are running; retry later"
-                ),
+                format!("{detail}; retry later"),
+                vec![],
+            ),
+            ApiError::Cancelled { detail } => (
+                "cancelled",
+                "Job cancelled",
+                detail.clone(),
                 vec![],
             ),
             ApiError::ShuttingDown => (

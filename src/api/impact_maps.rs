@@ -4,8 +4,7 @@ use std::ops::ControlFlow;
 
 use axum::extract::State;
 use axum::http::HeaderMap;
-use axum::response::{IntoResponse, Response};
-use axum::Json;
+use axum::response::Response;
 use serde::Serialize;
 use utoipa::ToSchema;
 use utoipa_axum::router::OpenApiRouter;
@@ -16,8 +15,8 @@ use super::figures;
 use super::json::ApiJson;
 use super::ndjson;
 use super::negotiate::{negotiate, Format};
-use super::state::{AppState, CancelOnDrop};
-use super::sweeps::finish;
+use super::pipeline;
+use super::state::{AppState, Estimate};
 use crate::jobs::{self, ImpactMapResult, ImpactMapRow, ImpactMapSpec};
 
 pub fn router() -> OpenApiRouter<AppState> {
@@ -73,11 +72,55 @@ async fn create_impact_map(
 ) -> Result<Response, ApiError> {
     spec.validate(&state.config().limits)?;
     let format = negotiate(&headers, &[Format::Json, Format::Ndjson, Format::Svg]);
-    let job = state.admit()?;
-    if format == Format::Svg {
-        let _cancel_on_drop = CancelOnDrop(job.cancel().clone());
-        let svg = job
-            .run(move |ctx| {
+    // A row of nx nodes is about 32 bytes a node as JSON (and as figure cells).
+    let row_bytes = spec.grid[0].saturating_mul(32).saturating_add(256);
+    let whole = Estimate {
+        work: spec.work(),
+        memory_bytes: row_bytes.saturating_mul(spec.grid[1]),
+    };
+    match format {
+        Format::Svg => {
+            pipeline::svg(&state, "impact-map", whole, move |ctx| {
+                let r = jobs::impact_map(
+                    &spec,
+                    ctx.limits,
+                    ctx.pool,
+                    ctx.cancel,
+                    ctx.counters,
+                    true,
+                    |_| ControlFlow::Continue(()),
+                )?;
+                Ok(figures::impact_map(&r, spec.x_range, spec.v_range))
+            })
+            .await
+        }
+        Format::Ndjson => {
+            let estimate = Estimate {
+                work: whole.work,
+                memory_bytes: row_bytes.saturating_mul(ndjson::BUFFER_LINES as u64),
+            };
+            pipeline::stream(
+                &state,
+                "impact-map",
+                estimate,
+                "summary",
+                |_| Ok(()),
+                move |ctx, (), lines| {
+                    jobs::impact_map(
+                        &spec,
+                        ctx.limits,
+                        ctx.pool,
+                        ctx.cancel,
+                        ctx.counters,
+                        false,
+                        |row| lines.send("row", row),
+                    )
+                },
+            )
+            .await
+        }
+        _ => {
+            pipeline::json(&state, "impact-map", whole, move |ctx| {
                 jobs::impact_map(
                     &spec,
                     ctx.limits,
@@ -87,40 +130,8 @@ async fn create_impact_map(
                     true,
                     |_| ControlFlow::Continue(()),
                 )
-                .map(|r| figures::impact_map(&r, spec.x_range, spec.v_range))
             })
-            .await??;
-        return Ok(figures::svg_response(svg));
+            .await
+        }
     }
-    if format == Format::Ndjson {
-        let (lines, body) = ndjson::channel(job.cancel());
-        drop(job.spawn(move |ctx| {
-            let result = jobs::impact_map(
-                &spec,
-                ctx.limits,
-                ctx.pool,
-                ctx.cancel,
-                ctx.counters,
-                false,
-                |row| lines.send("row", row),
-            );
-            finish(&lines, result, "summary");
-        }));
-        return Ok(body.into_response());
-    }
-    let _cancel_on_drop = CancelOnDrop(job.cancel().clone());
-    let result = job
-        .run(move |ctx| {
-            jobs::impact_map(
-                &spec,
-                ctx.limits,
-                ctx.pool,
-                ctx.cancel,
-                ctx.counters,
-                true,
-                |_| ControlFlow::Continue(()),
-            )
-        })
-        .await??;
-    Ok(Json(result).into_response())
 }

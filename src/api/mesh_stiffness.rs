@@ -8,7 +8,8 @@ use utoipa_axum::routes;
 
 use super::error::{ApiError, Problem};
 use super::json::ApiJson;
-use super::state::{AppState, CancelOnDrop};
+use super::pipeline;
+use super::state::{AppState, Estimate};
 use crate::jobs::JobError;
 use crate::model::gear_geometry::{GearGeometry, MeshStiffnessReport};
 use crate::model::Problems;
@@ -56,11 +57,12 @@ async fn create_mesh_stiffness(
     strip(problems)
         .into_result()
         .map_err(|p| ApiError::from(JobError::Invalid(p)))?;
-    let job = state.admit()?;
-    let _cancel_on_drop = CancelOnDrop(job.cancel().clone());
-    let report = job
-        .run(move |_| gear.mesh_stiffness_at("").map_err(strip))
-        .await?
-        .map_err(|p| ApiError::from(JobError::Invalid(p)))?;
+    let report = pipeline::run(&state, "mesh-stiffness", Estimate::default(), move |ctx| {
+        ctx.task(|| {
+            gear.mesh_stiffness_at("")
+                .map_err(|p| JobError::Invalid(strip(p)))
+        })
+    })
+    .await?;
     Ok(Json(report))
 }

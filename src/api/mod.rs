@@ -13,8 +13,10 @@ mod health;
 mod impact_maps;
 mod json;
 mod mesh_stiffness;
+mod metrics;
 pub mod ndjson;
 pub mod negotiate;
+mod pipeline;
 mod principal;
 mod simulations;
 mod state;
@@ -25,7 +27,7 @@ pub use health::{Health, ServiceStatus, WorkTotals};
 pub use impact_maps::ImpactMapLine;
 pub use json::{parse as parse_json, ApiJson};
 pub use principal::Principal;
-pub use state::{AppState, Config};
+pub use state::{AppState, Config, TestHooks};
 pub use sweeps::SweepLine;
 
 use axum::extract::{DefaultBodyLimit, Request, State};
@@ -67,6 +69,7 @@ fn api_router() -> OpenApiRouter<AppState> {
         .merge(impact_maps::router())
         .merge(mesh_stiffness::router())
         .merge(health::router())
+        .merge(metrics::router())
         .merge(dashboard::router())
 }
 
@@ -80,6 +83,11 @@ pub fn router(state: AppState) -> Router {
     let (routes, _doc) = api_router().split_for_parts();
     let body_limit = state.config().max_body_bytes;
     routes
+        // Inside the router, where the matched route template is known.
+        .route_layer(middleware::from_fn_with_state(
+            state.clone(),
+            metrics::track_latency,
+        ))
         .fallback(not_found)
         .with_state(state.clone())
         // Layers: the first listed is the outermost.

@@ -6,7 +6,7 @@ use std::convert::Infallible;
 use std::ops::ControlFlow;
 use std::pin::Pin;
 use std::task::{Context, Poll};
-use std::time::Duration;
+use std::time::{Duration, Instant};
 
 use axum::body::Body;
 use axum::http::{header, HeaderValue};
@@ -16,15 +16,15 @@ use futures_util::Stream;
 use serde::Serialize;
 use tokio::sync::mpsc;
 
-use super::state::CancelOnDrop;
-use crate::jobs::Cancel;
+use super::state::{AppState, CancelOnDrop, Job};
+use crate::jobs::{Cancel, CancelReason};
 
 pub const NDJSON: &str = "application/x-ndjson";
 
-/// Lines buffered between the compute pool and the socket. When the client reads slower
-/// than the pool computes, the workers wait (checking their cancellation) instead of
-/// piling up lines in memory.
-const BUFFER_LINES: usize = 64;
+/// Lines buffered between a job and the socket: the job's bounded output buffer. When the
+/// client reads slower than the job computes, the job's driver waits on it and submits no
+/// more tasks (the job pauses); pool threads never wait on a client.
+pub const BUFFER_LINES: usize = 64;
 
 /// A line `{"type": kind, ...fields of value}` with its newline. `value` must serialize to a
 /// JSON object.
@@ -45,52 +45,83 @@ pub fn line(kind: &str, value: &impl Serialize) -> Bytes {
     Bytes::from(out)
 }
 
-/// The compute side of a stream.
+/// The job side of a stream; used on the job's driver thread, never on the runtime.
 pub struct LineSender {
     tx: mpsc::Sender<Bytes>,
     cancel: Cancel,
+    stall_timeout: Duration,
+    runtime: tokio::runtime::Handle,
+    state: AppState,
 }
 
+/// How often a job waiting on a full buffer checks whether it was cancelled meanwhile.
+const CANCEL_CHECK: Duration = Duration::from_millis(50);
+
 impl LineSender {
-    /// Sends one line; `Break` when the client has gone or the job was cancelled. Called on
-    /// the compute pool, never on the runtime.
+    /// Sends one line; `Break` when the client has gone, the job was cancelled, or the
+    /// client read nothing for the stall timeout (the job is then cancelled as stalled).
     pub fn send(&self, kind: &str, value: &impl Serialize) -> ControlFlow<()> {
-        let mut bytes = line(kind, value);
-        loop {
-            match self.tx.try_send(bytes) {
-                Ok(()) => return ControlFlow::Continue(()),
-                Err(mpsc::error::TrySendError::Closed(_)) => return ControlFlow::Break(()),
-                Err(mpsc::error::TrySendError::Full(b)) => {
-                    if self.cancel.is_cancelled() {
+        self.send_line(line(kind, value))
+    }
+
+    /// Sends one line already serialized.
+    pub fn send_line(&self, bytes: Bytes) -> ControlFlow<()> {
+        let bytes = match self.tx.try_send(bytes) {
+            Ok(()) => return ControlFlow::Continue(()),
+            Err(mpsc::error::TrySendError::Closed(_)) => return ControlFlow::Break(()),
+            Err(mpsc::error::TrySendError::Full(b)) => b,
+        };
+        // The buffer is full: the job pauses here until the client reads.
+        let metrics = self.state.metrics();
+        metrics.stream_paused();
+        let waited = Instant::now();
+        let flow = self.runtime.block_on(async {
+            let mut bytes = Some(bytes);
+            loop {
+                let permit = tokio::time::timeout(CANCEL_CHECK, self.tx.reserve()).await;
+                match permit {
+                    Ok(Ok(permit)) => {
+                        permit.send(bytes.take().unwrap_or_default());
+                        return ControlFlow::Continue(());
+                    }
+                    Ok(Err(_)) => return ControlFlow::Break(()),
+                    Err(_) if self.cancel.is_cancelled() => return ControlFlow::Break(()),
+                    Err(_) if waited.elapsed() >= self.stall_timeout => {
+                        self.cancel.cancel_for(CancelReason::Stalled);
+                        tracing::warn!(
+                            stall_timeout_s = self.stall_timeout.as_secs(),
+                            "the client read nothing for the stall timeout; its job is cancelled"
+                        );
                         return ControlFlow::Break(());
                     }
-                    bytes = b;
-                    std::thread::sleep(Duration::from_millis(1));
+                    Err(_) => {}
                 }
             }
-        }
+        });
+        metrics.stream_resumed();
+        flow
     }
 
     /// Sends the last line of a stream, even when the job was cancelled (so that the
     /// client learns why it ended); gives up after a second if the client does not read.
     pub fn send_final(&self, kind: &str, value: &impl Serialize) -> ControlFlow<()> {
-        let mut bytes = line(kind, value);
-        for _ in 0..1000 {
-            match self.tx.try_send(bytes) {
-                Ok(()) => return ControlFlow::Continue(()),
-                Err(mpsc::error::TrySendError::Closed(_)) => return ControlFlow::Break(()),
-                Err(mpsc::error::TrySendError::Full(b)) => {
-                    bytes = b;
-                    std::thread::sleep(Duration::from_millis(1));
-                }
+        let bytes = line(kind, value);
+        self.runtime.block_on(async {
+            match tokio::time::timeout(Duration::from_secs(1), self.tx.send(bytes)).await {
+                Ok(Ok(())) => ControlFlow::Continue(()),
+                _ => ControlFlow::Break(()),
             }
-        }
-        ControlFlow::Break(())
+        })
     }
 
     /// Whether the reading side (the response body) is gone.
     pub fn is_closed(&self) -> bool {
         self.tx.is_closed()
+    }
+
+    /// The job's control block.
+    pub fn cancel(&self) -> &Cancel {
+        &self.cancel
     }
 }
 
@@ -100,17 +131,21 @@ pub struct NdjsonStream {
     _cancel: CancelOnDrop,
 }
 
-/// A connected pair for one job.
-pub fn channel(cancel: &Cancel) -> (LineSender, NdjsonStream) {
+/// A connected pair for one job. Called on the runtime (by a handler).
+pub(crate) fn channel(job: &Job) -> (LineSender, NdjsonStream) {
     let (tx, rx) = mpsc::channel(BUFFER_LINES);
+    let cancel = job.cancel().clone();
     (
         LineSender {
             tx,
             cancel: cancel.clone(),
+            stall_timeout: job.stall_timeout(),
+            runtime: tokio::runtime::Handle::current(),
+            state: job.state().clone(),
         },
         NdjsonStream {
             rx,
-            _cancel: CancelOnDrop(cancel.clone()),
+            _cancel: CancelOnDrop(cancel),
         },
     )
 }

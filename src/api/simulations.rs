@@ -2,8 +2,7 @@
 
 use axum::extract::State;
 use axum::http::HeaderMap;
-use axum::response::{IntoResponse, Response};
-use axum::Json;
+use axum::response::Response;
 use utoipa_axum::router::OpenApiRouter;
 use utoipa_axum::routes;
 
@@ -11,7 +10,8 @@ use super::error::{ApiError, Problem};
 use super::figures;
 use super::json::ApiJson;
 use super::negotiate::{negotiate, Format};
-use super::state::{AppState, CancelOnDrop};
+use super::pipeline;
+use super::state::{AppState, Estimate};
 use crate::jobs::{self, SimulationResult, SimulationSpec};
 
 pub fn router() -> OpenApiRouter<AppState> {
@@ -59,22 +59,27 @@ async fn create_simulation(
     }
     // Cheap checks first, so that a bad request is told so even when the service is busy.
     spec.validate(&state.config().limits)?;
-    let job = state.admit()?;
-    // Dropped with this future when the client goes away before the answer.
-    let _cancel_on_drop = CancelOnDrop(job.cancel().clone());
+    let estimate = Estimate {
+        work: spec.run_settings().periods(),
+        memory_bytes: spec
+            .output_values()
+            .saturating_mul(if format == Format::Svg {
+                // The figure's SVG text besides the result.
+                96
+            } else {
+                32
+            }),
+    };
     if format == Format::Svg {
-        let svg = job
-            .run(move |ctx| {
-                jobs::simulate(&spec, ctx.limits, ctx.cancel, ctx.counters).map(|r| {
-                    let title = format!("Ω = {}, ζ = {}", spec.model.omega, spec.model.zeta);
-                    figures::simulation(&r, &title)
-                })
-            })
-            .await??;
-        return Ok(figures::svg_response(svg));
+        return pipeline::svg(&state, "simulation", estimate, move |ctx| {
+            let r = ctx.task(|| jobs::simulate(&spec, ctx.limits, ctx.cancel, ctx.counters))?;
+            let title = format!("Ω = {}, ζ = {}", spec.model.omega, spec.model.zeta);
+            Ok(figures::simulation(&r, &title))
+        })
+        .await;
     }
-    let result = job
-        .run(move |ctx| jobs::simulate(&spec, ctx.limits, ctx.cancel, ctx.counters))
-        .await??;
-    Ok(Json(result).into_response())
+    pipeline::json(&state, "simulation", estimate, move |ctx| {
+        ctx.task(|| jobs::simulate(&spec, ctx.limits, ctx.cancel, ctx.counters))
+    })
+    .await
 }

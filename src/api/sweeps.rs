@@ -4,7 +4,7 @@ use std::ops::ControlFlow;
 
 use axum::extract::State;
 use axum::http::HeaderMap;
-use axum::response::{IntoResponse, Response};
+use axum::response::Response;
 use serde::Serialize;
 use utoipa::ToSchema;
 use utoipa_axum::router::OpenApiRouter;
@@ -15,8 +15,10 @@ use super::figures;
 use super::json::ApiJson;
 use super::ndjson;
 use super::negotiate::{negotiate, Format};
-use super::state::{AppState, CancelOnDrop};
-use crate::jobs::{self, JobError, SweepPoint, SweepSpec, SweepSummary};
+use super::pipeline;
+use super::state::{AppState, Estimate};
+use crate::analysis::ImpactState;
+use crate::jobs::{self, SweepPoint, SweepSpec, SweepSummary};
 
 pub fn router() -> OpenApiRouter<AppState> {
     OpenApiRouter::new().routes(routes!(create_sweep))
@@ -69,45 +71,212 @@ async fn create_sweep(
 ) -> Result<Response, ApiError> {
     spec.validate(&state.config().limits)?;
     let format = negotiate(&headers, &[Format::Ndjson, Format::Svg]);
-    let job = state.admit()?;
+    let hooks = state.config().test_hooks.clone();
+    let panic_at = move |p: &SweepPoint| {
+        if hooks.panic_at_sweep_index == Some(p.index) {
+            panic!("test hook: panic at sweep index {}", p.index);
+        }
+    };
     if format == Format::Svg {
-        let _cancel_on_drop = CancelOnDrop(job.cancel().clone());
-        let svg = job
-            .run(move |ctx| {
-                let mut points = Vec::new();
-                jobs::sweep(&spec, ctx.limits, ctx.pool, ctx.cancel, ctx.counters, |p| {
-                    points.push(p);
-                    ControlFlow::Continue(())
-                })
-                .map(|_| figures::sweep(spec.parameter, &points))
-            })
-            .await??;
-        return Ok(figures::svg_response(svg));
+        let estimate = Estimate {
+            work: spec.work(),
+            memory_bytes: BifurcationThinner::MAX_BYTES,
+        };
+        return pipeline::svg(&state, "sweep", estimate, move |ctx| {
+            let mut thinner = BifurcationThinner::new(spec.total_points());
+            jobs::sweep(&spec, ctx.limits, ctx.pool, ctx.cancel, ctx.counters, |p| {
+                panic_at(&p);
+                thinner.add(p);
+                ControlFlow::Continue(())
+            })?;
+            Ok(figures::sweep(spec.parameter, &thinner.into_points()))
+        })
+        .await;
     }
-    let (lines, body) = ndjson::channel(job.cancel());
-    // Runs on its own; the stream ends when the job drops `lines`.
-    drop(job.spawn(move |ctx| {
-        let result = jobs::sweep(&spec, ctx.limits, ctx.pool, ctx.cancel, ctx.counters, |p| {
-            lines.send("point", &p)
-        });
-        finish(&lines, result, "done");
-    }));
-    Ok(body.into_response())
+    let estimate = Estimate {
+        work: spec.work(),
+        memory_bytes: (ndjson::BUFFER_LINES as u64)
+            .saturating_mul(spec.record_periods.saturating_mul(48).saturating_add(512)),
+    };
+    let prepared = spec.clone();
+    pipeline::stream(
+        &state,
+        "sweep",
+        estimate,
+        "done",
+        move |ctx| ctx.task(|| prepared.prepare(ctx.limits)),
+        move |ctx, base, lines| {
+            jobs::run_sweep(&spec, &base, ctx.pool, ctx.cancel, ctx.counters, |p| {
+                panic_at(&p);
+                lines.send("point", &p)
+            })
+        },
+    )
+    .await
 }
 
-/// The last line of a stream: the summary, or the error (unless the client is gone).
-pub(super) fn finish<T: Serialize>(
-    lines: &ndjson::LineSender,
-    result: Result<T, JobError>,
-    done: &str,
-) {
-    match result {
-        Ok(summary) => {
-            let _ = lines.send_final(done, &summary);
+/// Reduces a sweep to what a bifurcation diagram can show, as the points arrive: the stream
+/// positions are binned into at most `COLUMNS` columns, and in each column the Poincaré x
+/// values of each impact state are kept once per quantum of x (1e-3 to start; doubled
+/// whenever a column holds more than `PER_COLUMN` values, so the column stays within its
+/// bound however chaotic the motion). A figure of any sweep thus has at most
+/// `COLUMNS × PER_COLUMN` marks, and the memory it takes is bounded whatever the sweep's size.
+struct BifurcationThinner {
+    total: u64,
+    columns: Vec<Option<ThinColumn>>,
+}
+
+struct ThinColumn {
+    first: SweepPoint,
+    quantum: f64,
+    /// (impact state, quantized x) → a representative x.
+    values: std::collections::BTreeMap<(Option<ImpactState>, i64), f64>,
+}
+
+impl BifurcationThinner {
+    const COLUMNS: u64 = 600;
+    const PER_COLUMN: usize = 300;
+    /// Upper bound of the memory held (columns × values × ~64 bytes, plus one point each).
+    const MAX_BYTES: u64 = Self::COLUMNS * (Self::PER_COLUMN as u64 * 64 + 4096);
+
+    fn new(total: u64) -> Self {
+        let n = total.clamp(1, Self::COLUMNS) as usize;
+        BifurcationThinner {
+            total: total.max(1),
+            columns: (0..n).map(|_| None).collect(),
         }
-        Err(_) if lines.is_closed() => {}
-        Err(e) => {
-            let _ = lines.send_final("error", &StreamError::from(ApiError::from(e).problem()));
+    }
+
+    fn add(&mut self, mut p: SweepPoint) {
+        let n = self.columns.len() as u64;
+        let c = (p.index.min(self.total - 1) * n / self.total) as usize;
+        let poincare = std::mem::take(&mut p.poincare);
+        let impact = p.impact;
+        let column = self.columns[c].get_or_insert_with(|| ThinColumn {
+            first: p,
+            quantum: 1e-3,
+            values: Default::default(),
+        });
+        for q in poincare {
+            if q[0].is_finite() {
+                column
+                    .values
+                    .entry((impact, (q[0] / column.quantum).round() as i64))
+                    .or_insert(q[0]);
+            }
         }
+        while column.values.len() > Self::PER_COLUMN {
+            column.quantum *= 2.0;
+            let quantum = column.quantum;
+            let old = std::mem::take(&mut column.values);
+            for ((state, _), x) in old {
+                column
+                    .values
+                    .entry((state, (x / quantum).round() as i64))
+                    .or_insert(x);
+            }
+        }
+    }
+
+    /// One point per column and impact state, carrying the kept x values.
+    fn into_points(self) -> Vec<SweepPoint> {
+        let mut out = Vec::new();
+        for column in self.columns.into_iter().flatten() {
+            let mut by_state: Vec<(Option<ImpactState>, Vec<[f64; 2]>)> = Vec::new();
+            for ((state, _), x) in column.values {
+                match by_state.iter_mut().find(|(s, _)| *s == state) {
+                    Some((_, xs)) => xs.push([x, 0.0]),
+                    None => by_state.push((state, vec![[x, 0.0]])),
+                }
+            }
+            for (state, xs) in by_state {
+                let mut p = column.first.clone();
+                p.impact = state;
+                p.poincare = xs;
+                out.push(p);
+            }
+        }
+        out
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::analysis::Motion;
+    use crate::jobs::SweepDirection;
+    use crate::solve::SolverStats;
+
+    fn point(index: u64, xs: Vec<[f64; 2]>, impact: ImpactState) -> SweepPoint {
+        SweepPoint {
+            index,
+            value: index as f64,
+            direction: SweepDirection::Up,
+            motion: Motion::Chaotic,
+            impact: Some(impact),
+            x_min: None,
+            x_max: None,
+            poincare: xs,
+            lyapunov_exponent: None,
+            final_state: [0.0, 0.0],
+            stats: SolverStats::default(),
+        }
+    }
+
+    #[test]
+    fn a_sweep_far_above_the_figure_capacity_is_thinned_to_its_bound() {
+        // 20 000 points of 1000 distinct x each (2·10⁷ Poincaré points, ~0.5 GB as points):
+        // the figure keeps at most COLUMNS × PER_COLUMN marks.
+        let total = 20_000;
+        let mut t = BifurcationThinner::new(total);
+        let mut seed = 1u64;
+        for i in 0..total {
+            let xs = (0..1000)
+                .map(|_| {
+                    seed = seed
+                        .wrapping_mul(6364136223846793005)
+                        .wrapping_add(1442695040888963407);
+                    [((seed >> 11) as f64 / (1u64 << 53) as f64) * 6.0 - 3.0, 0.0]
+                })
+                .collect();
+            let state = if i % 2 == 0 {
+                ImpactState::DoubleSided
+            } else {
+                ImpactState::SingleSided
+            };
+            t.add(point(i, xs, state));
+        }
+        let points = t.into_points();
+        let marks: usize = points.iter().map(|p| p.poincare.len()).sum();
+        assert!(marks <= (BifurcationThinner::COLUMNS as usize) * BifurcationThinner::PER_COLUMN);
+        // Still a full picture: every column has marks, spread over the whole x range.
+        let columns: std::collections::BTreeSet<u64> = points.iter().map(|p| p.index).collect();
+        assert_eq!(columns.len() as u64, BifurcationThinner::COLUMNS);
+        assert!(marks > 100 * BifurcationThinner::COLUMNS as usize);
+        let (lo, hi) = points
+            .iter()
+            .flat_map(|p| p.poincare.iter().map(|q| q[0]))
+            .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), x| {
+                (a.min(x), b.max(x))
+            });
+        assert!(lo < -2.9 && hi > 2.9);
+    }
+
+    #[test]
+    fn a_small_sweep_keeps_every_distinct_value() {
+        let mut t = BifurcationThinner::new(3);
+        t.add(point(
+            0,
+            vec![[0.5, 0.0], [0.5, 1.0], [1.25, 0.0]],
+            ImpactState::SingleSided,
+        ));
+        t.add(point(1, vec![[2.0, 0.0]], ImpactState::NoImpact));
+        t.add(point(2, vec![], ImpactState::NoImpact));
+        let points = t.into_points();
+        let xs: Vec<Vec<f64>> = points
+            .iter()
+            .map(|p| p.poincare.iter().map(|q| q[0]).collect())
+            .collect();
+        assert_eq!(xs, vec![vec![0.5, 1.25], vec![2.0]]);
     }
 }

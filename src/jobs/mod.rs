@@ -3,8 +3,8 @@
 //! depend on the number of threads. Knows nothing of HTTP.
 
 pub mod impact_map;
-mod parallel;
 mod run_settings;
+pub mod scheduler;
 pub mod simulation;
 pub mod sweep;
 
@@ -12,17 +12,19 @@ pub use impact_map::{
     impact_map, Attractor, ImpactCounts, ImpactMapMethod, ImpactMapResult, ImpactMapRow,
     ImpactMapSpec, ImpactMapStats, ImpactWindow,
 };
-pub use parallel::{for_each_ordered, run_task};
 pub use run_settings::RunSettings;
+pub use scheduler::{for_each_ordered, for_each_ordered_in_chunks, run_task};
 pub use simulation::{
     run_trajectory, simulate, SimulationResult, SimulationSpec, SimulationStats, Trajectory,
     TrajectoryOptions,
 };
-pub use sweep::{sweep, SweepDirection, SweepParameter, SweepPoint, SweepSpec, SweepSummary};
+pub use sweep::{
+    run_sweep, sweep, SweepDirection, SweepParameter, SweepPoint, SweepSpec, SweepSummary,
+};
 
-use std::sync::atomic::{AtomicBool, AtomicU64, Ordering};
-use std::sync::Arc;
-use std::time::Instant;
+use std::sync::atomic::{AtomicU64, AtomicU8, Ordering};
+use std::sync::{Arc, OnceLock};
+use std::time::{Duration, Instant};
 
 use crate::model::Problems;
 
@@ -35,7 +37,7 @@ pub enum JobError {
     /// The request is valid but over one of the service's limits.
     #[error("{field}: {detail}")]
     OverLimit { field: String, detail: String },
-    /// The client went away or the service is shutting down.
+    /// The job was cancelled (see `Cancel::reason`: client gone, stalled, shutdown, …).
     #[error("cancelled")]
     Cancelled,
     /// The job ran past its time limit.
@@ -44,6 +46,9 @@ pub enum JobError {
     /// The integrator could not continue (step limit or step-size underflow).
     #[error("integration failed at τ = {t}: {reason}")]
     Integration { t: f64, reason: String },
+    /// A computation panicked (a bug): the job ends with a problem, the service goes on.
+    #[error("internal error: {0}")]
+    Internal(String),
 }
 
 impl From<Problems> for JobError {
@@ -52,12 +57,67 @@ impl From<Problems> for JobError {
     }
 }
 
-/// Cancellation of one job: a flag set by the front end (client gone, shutdown) and an
-/// optional deadline. Workers poll it between periods and between points.
+/// Why a job was cancelled.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+#[repr(u8)]
+pub enum CancelReason {
+    /// The client went away (disconnected, or dropped the stream).
+    ClientGone = 1,
+    /// The client stopped reading its stream for longer than the stall timeout.
+    Stalled = 2,
+    /// The job ran past its time limit.
+    TimeLimit = 3,
+    /// The service is shutting down.
+    Shutdown = 4,
+    /// A task of the job failed; the others are stopped.
+    Failed = 5,
+    /// Cancelled on request (e.g. `DELETE` of a job).
+    Requested = 6,
+}
+
+impl CancelReason {
+    pub const ALL: [CancelReason; 6] = [
+        CancelReason::ClientGone,
+        CancelReason::Stalled,
+        CancelReason::TimeLimit,
+        CancelReason::Shutdown,
+        CancelReason::Failed,
+        CancelReason::Requested,
+    ];
+
+    /// A label for logs and metrics.
+    pub fn label(self) -> &'static str {
+        match self {
+            CancelReason::ClientGone => "client_gone",
+            CancelReason::Stalled => "stalled",
+            CancelReason::TimeLimit => "time_limit",
+            CancelReason::Shutdown => "shutdown",
+            CancelReason::Failed => "failed",
+            CancelReason::Requested => "requested",
+        }
+    }
+
+    fn from_u8(v: u8) -> Option<CancelReason> {
+        CancelReason::ALL.into_iter().find(|r| *r as u8 == v)
+    }
+}
+
+/// The control block of one job, shared by its driver and its tasks: the cancellation flag
+/// (with the reason of the first cancellation), the time limit — which counts from the
+/// moment the job's first task gets a thread, not from admission — and a count of the
+/// tasks it has completed. Workers poll it between periods and between points.
 #[derive(Debug, Clone)]
 pub struct Cancel {
-    flag: Arc<AtomicBool>,
-    deadline: Option<(Instant, u64)>,
+    inner: Arc<CancelInner>,
+}
+
+#[derive(Debug)]
+struct CancelInner {
+    reason: AtomicU8,
+    limit_ms: Option<u64>,
+    started: OnceLock<Instant>,
+    /// The service's counters, where completed tasks are counted.
+    counters: Option<Arc<WorkCounters>>,
 }
 
 impl Default for Cancel {
@@ -69,31 +129,93 @@ impl Default for Cancel {
 impl Cancel {
     /// Never cancelled until `cancel` is called.
     pub fn new() -> Self {
+        Self::build(None, None)
+    }
+
+    /// Also cancelled once `limit_ms` milliseconds have passed from its first task's start.
+    pub fn with_time_limit(self, limit_ms: u64) -> Self {
+        Self::build(Some(limit_ms), self.inner.counters.clone())
+    }
+
+    /// Counts the job's completed tasks in `counters.tasks`.
+    pub fn with_counters(self, counters: Arc<WorkCounters>) -> Self {
+        Self::build(self.inner.limit_ms, Some(counters))
+    }
+
+    fn build(limit_ms: Option<u64>, counters: Option<Arc<WorkCounters>>) -> Self {
         Cancel {
-            flag: Arc::new(AtomicBool::new(false)),
-            deadline: None,
+            inner: Arc::new(CancelInner {
+                reason: AtomicU8::new(0),
+                limit_ms,
+                started: OnceLock::new(),
+                counters,
+            }),
         }
     }
-    /// Also cancelled once `limit_ms` milliseconds have passed from now.
-    pub fn with_time_limit(mut self, limit_ms: u64) -> Self {
-        self.deadline = Some((
-            Instant::now() + std::time::Duration::from_millis(limit_ms),
-            limit_ms,
-        ));
-        self
+
+    /// Called by the scheduler when one of the job's tasks has finished.
+    pub fn task_done(&self) {
+        if let Some(c) = &self.inner.counters {
+            c.tasks.fetch_add(1, Ordering::Relaxed);
+        }
     }
+
+    /// Cancels for a client that went away.
     pub fn cancel(&self) {
-        self.flag.store(true, Ordering::Relaxed);
+        self.cancel_for(CancelReason::ClientGone);
     }
+
+    /// Cancels; the first reason given is kept.
+    pub fn cancel_for(&self, reason: CancelReason) {
+        let _ = self.inner.reason.compare_exchange(
+            0,
+            reason as u8,
+            Ordering::Relaxed,
+            Ordering::Relaxed,
+        );
+    }
+
+    /// Starts the time limit's clock (the first call counts; called by the scheduler as a
+    /// task of the job starts).
+    pub fn start_clock(&self) {
+        if self.inner.started.get().is_none() {
+            let _ = self.inner.started.set(Instant::now());
+        }
+    }
+
+    /// When the job's first task started.
+    pub fn started(&self) -> Option<Instant> {
+        self.inner.started.get().copied()
+    }
+
+    fn past_deadline(&self) -> bool {
+        match (self.inner.limit_ms, self.inner.started.get()) {
+            (Some(ms), Some(t0)) => t0.elapsed() >= Duration::from_millis(ms),
+            _ => false,
+        }
+    }
+
     pub fn is_cancelled(&self) -> bool {
-        self.flag.load(Ordering::Relaxed) || self.deadline.is_some_and(|(d, _)| Instant::now() >= d)
+        if self.inner.reason.load(Ordering::Relaxed) != 0 {
+            return true;
+        }
+        if self.past_deadline() {
+            self.cancel_for(CancelReason::TimeLimit);
+            return true;
+        }
+        false
     }
+
+    /// Why the job was cancelled, if it was.
+    pub fn reason(&self) -> Option<CancelReason> {
+        self.is_cancelled();
+        CancelReason::from_u8(self.inner.reason.load(Ordering::Relaxed))
+    }
+
     /// The error to report for a cancelled job.
     pub fn error(&self) -> JobError {
-        match self.deadline {
-            Some((d, limit_ms)) if !self.flag.load(Ordering::Relaxed) && Instant::now() >= d => {
-                JobError::TimedOut { limit_ms }
-            }
+        match (self.reason(), self.inner.limit_ms) {
+            (Some(CancelReason::TimeLimit), Some(limit_ms)) => JobError::TimedOut { limit_ms },
             _ => JobError::Cancelled,
         }
     }
@@ -106,6 +228,8 @@ pub struct WorkCounters {
     pub trajectories: AtomicU64,
     /// Mesh periods integrated.
     pub periods: AtomicU64,
+    /// Tasks run on the compute pool.
+    pub tasks: AtomicU64,
 }
 
 impl WorkCounters {
@@ -126,8 +250,10 @@ pub struct Limits {
     pub max_sweep_points: u64,
     /// Largest number of grid nodes in an impact map.
     pub max_grid_cells: u64,
-    /// Largest number of time-series samples in a response.
+    /// Largest number of time-series (and spectrum) samples in a response.
     pub max_samples: u64,
+    /// Largest number of Poincaré points in one response (a sweep: points × record_periods).
+    pub max_output_points: u64,
 }
 
 impl Default for Limits {
@@ -138,6 +264,7 @@ impl Default for Limits {
             max_sweep_points: 20_000,
             max_grid_cells: 250_000,
             max_samples: 2_000_000,
+            max_output_points: 2_000_000,
         }
     }
 }

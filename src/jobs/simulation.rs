@@ -224,6 +224,25 @@ pub struct SimulationResult {
 }
 
 impl SimulationSpec {
+    /// Numbers in the result: Poincaré points, time-series samples and spectrum bins (the
+    /// size of its JSON document is about 25 bytes each).
+    pub fn output_values(&self) -> u64 {
+        let samples = self
+            .record_periods
+            .saturating_mul(u64::from(self.samples_per_period));
+        let spectrum = if self.spectrum {
+            self.record_periods
+                .saturating_mul(u64::from(SPECTRUM_SAMPLES_PER_PERIOD))
+        } else {
+            0
+        };
+        self.record_periods
+            .saturating_mul(2)
+            .saturating_add(samples.saturating_mul(3))
+            .saturating_add(spectrum)
+            .saturating_add(64)
+    }
+
     /// Checks the request against the model's ranges and the service's limits.
     pub fn validate(&self, limits: &Limits) -> Result<(), JobError> {
         let mut problems = Problems::default();
@@ -238,6 +257,21 @@ impl SimulationSpec {
                 .saturating_mul(u64::from(self.samples_per_period)),
             limits.max_samples,
             "record_periods × samples_per_period",
+        )?;
+        if self.spectrum {
+            limits.check(
+                "spectrum",
+                self.record_periods
+                    .saturating_mul(u64::from(SPECTRUM_SAMPLES_PER_PERIOD)),
+                limits.max_samples,
+                "the spectrum's samples (record_periods × 32)",
+            )?;
+        }
+        limits.check(
+            "record_periods",
+            self.record_periods,
+            limits.max_output_points,
+            "the Poincaré points of the simulation (record_periods)",
         )?;
         limits.check(
             "transient_periods",

@@ -33,6 +33,17 @@ pub enum SweepParameter {
 }
 
 impl SweepParameter {
+    /// Whether the parameter belongs to the (rectangular) stiffness rather than the pair.
+    pub fn is_stiffness_parameter(self) -> bool {
+        matches!(
+            self,
+            SweepParameter::A
+                | SweepParameter::B
+                | SweepParameter::ContactRatio
+                | SweepParameter::StiffnessPhase
+        )
+    }
+
     /// The model with this parameter set to `value` (`None` when the stiffness model has no
     /// such parameter).
     pub fn apply(self, model: &GearPair, value: f64) -> Option<GearPair> {
@@ -142,6 +153,12 @@ pub struct SweepSummary {
 }
 
 impl SweepSpec {
+    /// The work of the whole sweep, trajectory-periods.
+    pub fn work(&self) -> u64 {
+        self.total_points()
+            .saturating_mul(self.run_settings().periods())
+    }
+
     /// Lines in the stream.
     pub fn total_points(&self) -> u64 {
         match self.direction {
@@ -169,13 +186,10 @@ impl SweepSpec {
         }
     }
 
+    /// The cheap checks (no physics: a `gear_geometry` stiffness is not computed here, so
+    /// this can run on the async side): every field's range, the ends of the sweep on the
+    /// model as given, and the service's limits.
     pub fn validate(&self, limits: &Limits) -> Result<(), JobError> {
-        self.prepare(limits).map(|_| ())
-    }
-
-    /// Validates, then returns the model with a geometry-derived stiffness resolved to its
-    /// fit (the swept stiffness parameters then act on that fit).
-    pub fn prepare(&self, limits: &Limits) -> Result<GearPair, JobError> {
         let mut problems = Problems::default();
         self.model.validate("model", &mut problems);
         check_initial("initial", self.initial, &mut problems);
@@ -183,18 +197,50 @@ impl SweepSpec {
         if self.points == 0 {
             problems.push("points", "must be at least 1");
         }
-        let base = if problems.is_empty() {
-            self.model.resolved()?
-        } else {
-            self.model.clone()
-        };
-        // The valid ranges are intervals, so both ends valid means every point is.
+        // A geometry-derived stiffness is swept on its fit, known only once it is computed
+        // (`prepare`); here only that the fit has the parameter.
+        let on_fit = self.parameter.is_stiffness_parameter()
+            && matches!(self.model.stiffness, MeshStiffness::GearGeometry { .. });
+        if on_fit && !self.model.stiffness.is_piecewise_constant() {
+            problems.push(
+                "parameter",
+                "this parameter belongs to the rectangular stiffness; the gear_geometry stiffness uses its Fourier fit (set fit: rectangular)",
+            );
+        } else if !on_fit && problems.is_empty() {
+            self.check_ends(&self.model, &mut problems);
+        }
+        problems.into_result()?;
+        let rs = self.run_settings();
+        rs.check_limits(limits)?;
+        limits.check(
+            "points",
+            self.total_points(),
+            limits.max_sweep_points,
+            "the number of sweep points",
+        )?;
+        limits.check(
+            "points",
+            self.work(),
+            limits.max_work,
+            "the work (points × periods per point)",
+        )?;
+        limits.check(
+            "points",
+            self.total_points().saturating_mul(self.record_periods),
+            limits.max_output_points,
+            "the Poincaré points of the sweep (points × record_periods)",
+        )
+    }
+
+    /// Both ends of the sweep give valid models of `base` (the valid ranges are intervals,
+    /// so then every point does).
+    fn check_ends(&self, base: &GearPair, problems: &mut Problems) {
         for (field, value) in [("start", self.start), ("stop", self.stop)] {
             if !value.is_finite() {
                 problems.push(field, format!("must be a finite number, got {value}"));
                 continue;
             }
-            match self.parameter.apply(&base, value) {
+            match self.parameter.apply(base, value) {
                 None => {
                     problems.push(
                         "parameter",
@@ -214,21 +260,17 @@ impl SweepSpec {
                 }
             }
         }
+    }
+
+    /// Validates, then returns the model with a geometry-derived stiffness resolved to its
+    /// fit (the one potential-energy computation of the request; the swept stiffness
+    /// parameters then act on that fit). Run it as a task: it may compute.
+    pub fn prepare(&self, limits: &Limits) -> Result<GearPair, JobError> {
+        self.validate(limits)?;
+        let base = self.model.resolved()?;
+        let mut problems = Problems::default();
+        self.check_ends(&base, &mut problems);
         problems.into_result()?;
-        let rs = self.run_settings();
-        rs.check_limits(limits)?;
-        limits.check(
-            "points",
-            self.total_points(),
-            limits.max_sweep_points,
-            "the number of sweep points",
-        )?;
-        limits.check(
-            "points",
-            self.total_points().saturating_mul(rs.periods()),
-            limits.max_work,
-            "the work (points × periods per point)",
-        )?;
         Ok(base)
     }
 }
@@ -259,9 +301,21 @@ pub fn sweep(
     pool: &rayon::ThreadPool,
     cancel: &Cancel,
     counters: &WorkCounters,
+    emit: impl FnMut(SweepPoint) -> ControlFlow<()> + Send,
+) -> Result<SweepSummary, JobError> {
+    let base = super::run_task(pool, cancel, || spec.prepare(limits))?;
+    run_sweep(spec, &base, pool, cancel, counters, emit)
+}
+
+/// Runs a sweep prepared by `SweepSpec::prepare` (whose model is `base`).
+pub fn run_sweep(
+    spec: &SweepSpec,
+    base: &GearPair,
+    pool: &rayon::ThreadPool,
+    cancel: &Cancel,
+    counters: &WorkCounters,
     mut emit: impl FnMut(SweepPoint) -> ControlFlow<()> + Send,
 ) -> Result<SweepSummary, JobError> {
-    let base = spec.prepare(limits)?;
     let started = Instant::now();
     let rs = spec.run_settings();
     let total = spec.total_points();
@@ -272,7 +326,7 @@ pub fn sweep(
             return Err(cancel.error());
         }
         let (value, direction) = spec.value_at(index);
-        let model = spec.parameter.apply(&base, value).expect("validated");
+        let model = spec.parameter.apply(base, value).expect("validated");
         let t = run_trajectory(&model.equation(), &rs, initial, opts, cancel)?;
         counters.add(1, rs.periods());
         Ok(point(index, value, direction, t))
@@ -280,7 +334,8 @@ pub fn sweep(
     if spec.continuation {
         let mut state = spec.initial;
         for index in 0..total {
-            let p = compute(index, state)?;
+            // One point a task, so that the sequence shares the pool with other jobs.
+            let p = super::run_task(pool, cancel, || compute(index, state))?;
             state = if p.motion == Motion::Unbounded {
                 spec.initial
             } else {

@@ -12,7 +12,9 @@ use super::spec::{
 use crate::analysis::cell_mapping::{unravel, SINK};
 use crate::analysis::Motion;
 use crate::jobs::simulation::{run_trajectory, TrajectoryOptions};
-use crate::jobs::{for_each_ordered, Cancel, JobError, WorkCounters};
+use crate::jobs::{
+    for_each_ordered, for_each_ordered_in_chunks, run_task, Cancel, JobError, Limits, WorkCounters,
+};
 use crate::model::GearEquation;
 use crate::solve::{integrate, Observer, RunLimits, SolverSettings, SolverStats, StopReason};
 
@@ -62,8 +64,14 @@ fn same_attractor(a: &crate::jobs::Trajectory, b: &crate::jobs::Trajectory, tol:
     }
 }
 
+/// Cells mapped by one task.
+const CELLS_PER_TASK: usize = 16;
+
+// The job's context (pool, cancel, counters, limits) as separate arguments, like every job.
+#[allow(clippy::too_many_arguments)]
 pub(super) fn cell_mapping(
     spec: &ImpactMapSpec,
+    limits: &Limits,
     eq: &GearEquation,
     pool: &rayon::ThreadPool,
     cancel: &Cancel,
@@ -135,9 +143,12 @@ pub(super) fn cell_mapping(
             mapped[c] = true;
         }
         let mut next = Vec::new();
-        for_each_ordered(
+        // A cell image is a few periods: tasks of CELLS_PER_TASK cells keep the hand-offs
+        // small against the work.
+        for_each_ordered_in_chunks(
             pool,
             wave.len(),
+            CELLS_PER_TASK,
             cancel,
             |k| {
                 let out = integrate(
@@ -174,7 +185,16 @@ pub(super) fn cell_mapping(
     counters.add(evaluations, evaluations * m);
 
     // 2. Periodic groups and their domains of attraction.
-    let mapping = unravel(&image);
+    let mapping = run_task(pool, cancel, || Ok(unravel(&image)))?;
+    // The attractor runs are known only now; the request's work counts them too.
+    limits.check(
+        "grid",
+        evaluations
+            .saturating_mul(m)
+            .saturating_add((mapping.groups.len() as u64).saturating_mul(rs.periods())),
+        limits.max_work,
+        "the work (cell images × map_periods + periodic groups × periods)",
+    )?;
 
     // 3. Each periodic group integrated through the transient from its first cell.
     let mut trajectories = Vec::with_capacity(mapping.groups.len());

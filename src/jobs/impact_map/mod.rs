@@ -26,14 +26,14 @@ pub fn impact_map(
     keep_rows: bool,
     on_row: impl FnMut(&ImpactMapRow) -> ControlFlow<()> + Send,
 ) -> Result<ImpactMapResult, JobError> {
-    let model = spec.prepare(limits)?;
+    let model = super::run_task(pool, cancel, || spec.prepare(limits))?;
     let eq = model.equation();
     match spec.method {
         ImpactMapMethod::Direct => {
             direct::direct(spec, &eq, pool, cancel, counters, keep_rows, on_row)
         }
         ImpactMapMethod::CellMapping => {
-            cell_mapping::cell_mapping(spec, &eq, pool, cancel, counters, keep_rows, on_row)
+            cell_mapping::cell_mapping(spec, limits, &eq, pool, cancel, counters, keep_rows, on_row)
         }
     }
 }

@@ -213,6 +213,20 @@ impl ImpactMapSpec {
         ((ax, ox), (ay, oy))
     }
 
+    /// The work known before the run, trajectory-periods: every node's run (direct), or
+    /// every cell image (cell mapping, whose attractor runs are counted as they are found).
+    pub fn work(&self) -> u64 {
+        match self.method {
+            ImpactMapMethod::Direct => self.cells().saturating_mul(self.run_settings().periods()),
+            ImpactMapMethod::CellMapping => {
+                let (cx, cy) = self.cell_space();
+                (cx.0 as u64)
+                    .saturating_mul(cy.0 as u64)
+                    .saturating_mul(u64::from(self.map_periods))
+            }
+        }
+    }
+
     pub fn cells(&self) -> u64 {
         self.grid[0].saturating_mul(self.grid[1])
     }
@@ -278,16 +292,7 @@ impl ImpactMapSpec {
             limits.max_grid_cells,
             "the number of grid nodes",
         )?;
-        let work = match self.method {
-            ImpactMapMethod::Direct => self.cells().saturating_mul(rs.periods()),
-            // One period per cell of the cell space; the attractors are few.
-            ImpactMapMethod::CellMapping => {
-                let (cx, cy) = self.cell_space();
-                (cx.0 as u64)
-                    .saturating_mul(cy.0 as u64)
-                    .saturating_mul(u64::from(self.map_periods))
-            }
-        };
+        let work = self.work();
         limits.check(
             "grid",
             work,
