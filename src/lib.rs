@@ -16,7 +16,7 @@ pub mod jobs;
 pub mod model;
 pub mod solve;
 
-pub use api::{AppState, Config};
+pub use api::{AppState, Config, TestHooks};
 
 /// The HTTP service as an axum router, buildable in tests without a server:
 /// `axum::serve(listener, geardyn::app(state))`.
