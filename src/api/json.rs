@@ -34,6 +34,17 @@ impl<T: DeserializeOwned> FromRequest<AppState> for ApiJson<T> {
                 ApiError::MalformedJson(e.body_text())
             }
         })?;
+        // Every request body is an object; serde would also read a struct from an array
+        // (`[]` meaning every default), which no client means.
+        let first = bytes.iter().find(|b| !b.is_ascii_whitespace());
+        if first.is_some_and(|&b| b != b'{')
+            && serde_json::from_slice::<serde_json::Value>(&bytes).is_ok()
+        {
+            return Err(ApiError::Invalid(vec![FieldProblem {
+                field: ".".into(),
+                message: "the body must be a JSON object".into(),
+            }]));
+        }
         parse(&bytes).map(ApiJson)
     }
 }
