@@ -3,11 +3,14 @@
 
 use std::io::{Read, Write};
 use std::net::{SocketAddr, TcpStream, ToSocketAddrs};
+use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 use std::time::Duration;
 
 use axum::serve::ListenerExt;
 use clap::{Parser, Subcommand};
+use geardyn::api::auth::{self, ApiKeys, KeyLimits, SecurityConfig};
+use geardyn::api::security_headers;
 use geardyn::jobs::Limits;
 use geardyn::{AppState, Config};
 use tracing_subscriber::EnvFilter;
@@ -50,6 +53,26 @@ struct Cli {
     /// Largest number of time-series samples in a simulation (422 over it).
     #[arg(long, env = "GEARDYN_MAX_SAMPLES", default_value_t = Limits::default().max_samples)]
     max_samples: u64,
+    /// API keys file (TOML, SHA-256 hashes; see `geardyn keys add`). When given, every
+    /// route but the dashboard, the docs, /healthz and /metrics needs `Authorization: Bearer`.
+    #[arg(long, env = "GEARDYN_API_KEYS_FILE")]
+    api_keys_file: Option<PathBuf>,
+    /// Serve without API keys on a non-loopback address (refused otherwise).
+    #[arg(long, env = "GEARDYN_ALLOW_ANONYMOUS")]
+    allow_anonymous: bool,
+    /// Require the API key on /healthz and /metrics too.
+    #[arg(long, env = "GEARDYN_PROTECT_HEALTH")]
+    protect_health: bool,
+    /// Jobs one key may run at once, for keys whose entry sets none; 0 = no per-key bound.
+    #[arg(long, env = "GEARDYN_KEY_MAX_CONCURRENT_JOBS", default_value_t = 0)]
+    key_max_concurrent_jobs: u32,
+    /// Submissions (POSTs) a minute per key, for keys whose entry sets none; 0 = no limit.
+    #[arg(long, env = "GEARDYN_KEY_RATE_PER_MINUTE", default_value_t = 0)]
+    key_rate_per_minute: u32,
+    /// Origins allowed to call the API from a browser (CORS), comma-separated
+    /// (`https://lab.example.org,http://localhost:3000`); none = CORS off.
+    #[arg(long, env = "GEARDYN_CORS_ORIGINS", value_delimiter = ',')]
+    cors_origins: Vec<String>,
     #[command(subcommand)]
     command: Option<Command>,
 }
@@ -59,6 +82,25 @@ enum Command {
     /// Exit 0 if the service at --addr answers GET /healthz with 200 (for container
     /// health checks; a wildcard address is checked on loopback).
     Healthcheck,
+    /// Manage the API keys file (--api-keys-file).
+    #[command(subcommand)]
+    Keys(KeysCommand),
+}
+
+#[derive(Debug, Subcommand)]
+enum KeysCommand {
+    /// Make a new random key named NAME, append its hash to the keys file (created when
+    /// missing) and print the key, once: it is stored nowhere.
+    Add {
+        /// The key's name: the principal its jobs belong to.
+        name: String,
+        /// Jobs this key may run at once (default: --key-max-concurrent-jobs).
+        #[arg(long)]
+        max_concurrent_jobs: Option<u32>,
+        /// Submissions a minute for this key (default: --key-rate-per-minute).
+        #[arg(long)]
+        rate_per_minute: Option<u32>,
+    },
 }
 
 impl Cli {
@@ -76,14 +118,66 @@ impl Cli {
                 max_grid_cells: self.max_grid_cells,
                 max_samples: self.max_samples,
             },
+            // Filled by `security()`, which reads the keys file.
+            security: SecurityConfig::default(),
+        }
+    }
+
+    /// API keys, quotas and CORS from the flags; reads and checks the keys file.
+    fn security(&self) -> Result<SecurityConfig, String> {
+        let api_keys = match &self.api_keys_file {
+            Some(path) => Some(ApiKeys::load(path)?),
+            None => None,
+        };
+        for origin in &self.cors_origins {
+            security_headers::check_origin(origin)?;
+        }
+        Ok(SecurityConfig {
+            api_keys,
+            protect_health: self.protect_health,
+            default_limits: KeyLimits {
+                max_concurrent_jobs: self.key_max_concurrent_jobs,
+                rate_per_minute: self.key_rate_per_minute,
+            },
+            cors_origins: self.cors_origins.clone(),
+        })
+    }
+}
+
+/// `geardyn keys add NAME`: the key goes to stdout alone (to pipe or copy), the rest to
+/// stderr.
+fn keys_command(file: Option<&Path>, command: &KeysCommand) -> ExitCode {
+    let KeysCommand::Add {
+        name,
+        max_concurrent_jobs,
+        rate_per_minute,
+    } = command;
+    let Some(path) = file else {
+        eprintln!("geardyn keys: give the keys file with --api-keys-file or GEARDYN_API_KEYS_FILE");
+        return ExitCode::FAILURE;
+    };
+    match auth::add_key_to_file(path, name, *max_concurrent_jobs, *rate_per_minute) {
+        Ok(key) => {
+            println!("{key}");
+            eprintln!(
+                "added key {name:?} to {} (its SHA-256 only); this is the only time the key is shown",
+                path.display()
+            );
+            ExitCode::SUCCESS
+        }
+        Err(e) => {
+            eprintln!("geardyn keys: {e}");
+            ExitCode::FAILURE
         }
     }
 }
 
 fn main() -> ExitCode {
     let cli = Cli::parse();
-    if let Some(Command::Healthcheck) = cli.command {
-        return healthcheck(&cli.addr);
+    match &cli.command {
+        Some(Command::Healthcheck) => return healthcheck(&cli.addr),
+        Some(Command::Keys(command)) => return keys_command(cli.api_keys_file.as_deref(), command),
+        None => {}
     }
     tracing_subscriber::fmt()
         .with_writer(std::io::stderr)
@@ -113,7 +207,8 @@ fn main() -> ExitCode {
 }
 
 async fn serve(cli: Cli) -> Result<(), String> {
-    let config = cli.config();
+    let mut config = cli.config();
+    config.security = cli.security()?;
     let signal = shutdown_signal().map_err(|e| format!("cannot install signal handlers: {e}"))?;
     let state =
         AppState::new(config.clone()).map_err(|e| format!("cannot build the compute pool: {e}"))?;
@@ -121,6 +216,7 @@ async fn serve(cli: Cli) -> Result<(), String> {
         .await
         .map_err(|e| format!("cannot listen on {}: {e}", cli.addr))?;
     let local = listener.local_addr().map_err(|e| e.to_string())?;
+    check_exposure(&local, &config.security, cli.allow_anonymous)?;
     tracing::info!(
         addr = %local,
         threads = state.threads(),
@@ -144,6 +240,36 @@ async fn serve(cli: Cli) -> Result<(), String> {
         .await
         .map_err(|e| format!("server error: {e}"))?;
     tracing::info!("stopped");
+    Ok(())
+}
+
+/// Without API keys anyone who reaches the port may compute: on loopback that is this
+/// machine's users only; on any other address it is refused unless --allow-anonymous.
+fn check_exposure(
+    local: &SocketAddr,
+    security: &SecurityConfig,
+    allow_anonymous: bool,
+) -> Result<(), String> {
+    match &security.api_keys {
+        Some(keys) => {
+            let names: Vec<&str> = keys.iter().map(|k| k.name.as_str()).collect();
+            tracing::info!(keys = ?names, "API keys required");
+        }
+        None if local.ip().is_loopback() => {}
+        None if allow_anonymous => tracing::warn!(
+            addr = %local,
+            "listening on a non-loopback address WITHOUT API keys (--allow-anonymous): \
+             anyone who reaches this port may run jobs"
+        ),
+        None => {
+            return Err(format!(
+                "refusing to listen on {local} without API keys: anyone who reaches it could \
+                 run jobs. Give --api-keys-file (GEARDYN_API_KEYS_FILE; make keys with \
+                 `geardyn keys add NAME`), listen on 127.0.0.1, or pass --allow-anonymous \
+                 (GEARDYN_ALLOW_ANONYMOUS=true)"
+            ))
+        }
+    }
     Ok(())
 }
 

@@ -6,6 +6,7 @@
 //! `dashboard`); each registers
 //! its handlers with utoipa-axum so that the OpenAPI document comes from the same code.
 
+pub mod auth;
 mod dashboard;
 mod error;
 mod figures;
@@ -16,6 +17,7 @@ mod mesh_stiffness;
 pub mod ndjson;
 pub mod negotiate;
 mod principal;
+pub mod security_headers;
 mod simulations;
 mod state;
 mod sweeps;
@@ -33,6 +35,7 @@ use axum::http::{header, StatusCode};
 use axum::middleware::{self, Next};
 use axum::response::{IntoResponse, Response};
 use axum::Router;
+use std::sync::Arc;
 use tower::ServiceBuilder;
 use tower_http::catch_panic::CatchPanicLayer;
 use tower_http::limit::RequestBodyLimitLayer;
@@ -79,6 +82,10 @@ pub fn openapi_document() -> utoipa::openapi::OpenApi {
 pub fn router(state: AppState) -> Router {
     let (routes, _doc) = api_router().split_for_parts();
     let body_limit = state.config().max_body_bytes;
+    let security = &state.config().security;
+    let gate = Arc::new(auth::Gate::new(security, state.config().retry_after_s));
+    let cors = security_headers::cors_layer(&security.cors_origins);
+    let policies = Arc::new(security_headers::PolicyCache::default());
     routes
         .fallback(not_found)
         .with_state(state.clone())
@@ -91,9 +98,20 @@ pub fn router(state: AppState) -> Router {
                         .make_span_with(DefaultMakeSpan::new().level(Level::INFO))
                         .on_response(DefaultOnResponse::new().level(Level::INFO)),
                 )
+                // On every response, the CORS preflight's and the 401's included.
+                .layer(middleware::from_fn_with_state(
+                    policies,
+                    security_headers::security_headers,
+                ))
+                // Above authentication: a preflight carries no key, and a 401 must reach
+                // the calling page readable.
+                .option_layer(cors)
                 // Turns every bare error response from below (axum's 405, the body limit's
                 // 413, a caught panic's 500) into problem+json; so it sits above them.
                 .layer(middleware::from_fn_with_state(state, ensure_problem_json))
+                // API keys and per-key quotas; before any route, so that an unknown path
+                // without a key is a 401 too (nothing can be probed).
+                .layer(middleware::from_fn_with_state(gate, auth::authenticate))
                 .layer(CatchPanicLayer::custom(|_| {
                     ApiError::Internal("the request handler failed unexpectedly".into())
                         .into_response()

@@ -11,6 +11,7 @@ use std::time::Instant;
 use bytes::Bytes;
 use tokio::sync::{oneshot, OwnedSemaphorePermit, Semaphore};
 
+use super::auth::SecurityConfig;
 use super::error::ApiError;
 use crate::jobs::{Cancel, Limits, WorkCounters};
 
@@ -30,6 +31,8 @@ pub struct Config {
     pub retry_after_s: u64,
     /// Limits on the size of one request (periods, points, grid, work, samples).
     pub limits: Limits,
+    /// API keys, per-key quotas and CORS origins (see `api::auth`).
+    pub security: SecurityConfig,
 }
 
 impl Default for Config {
@@ -41,6 +44,7 @@ impl Default for Config {
             time_limit_ms: 600_000,
             retry_after_s: 1,
             limits: Limits::default(),
+            security: SecurityConfig::default(),
         }
     }
 }
