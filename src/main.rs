@@ -212,11 +212,12 @@ async fn serve(cli: Cli) -> Result<(), String> {
     let signal = shutdown_signal().map_err(|e| format!("cannot install signal handlers: {e}"))?;
     let state =
         AppState::new(config.clone()).map_err(|e| format!("cannot build the compute pool: {e}"))?;
+    // Before binding: a refused address is never listened on, not even for a moment.
+    check_exposure(&cli.addr, &config.security, cli.allow_anonymous)?;
     let listener = tokio::net::TcpListener::bind(&cli.addr)
         .await
         .map_err(|e| format!("cannot listen on {}: {e}", cli.addr))?;
     let local = listener.local_addr().map_err(|e| e.to_string())?;
-    check_exposure(&local, &config.security, cli.allow_anonymous)?;
     tracing::info!(
         addr = %local,
         threads = state.threads(),
@@ -246,16 +247,23 @@ async fn serve(cli: Cli) -> Result<(), String> {
 /// Without API keys anyone who reaches the port may compute: on loopback that is this
 /// machine's users only; on any other address it is refused unless --allow-anonymous.
 fn check_exposure(
-    local: &SocketAddr,
+    addr: &str,
     security: &SecurityConfig,
     allow_anonymous: bool,
 ) -> Result<(), String> {
+    // An address that does not resolve fails at bind, with its own message.
+    let resolved: Vec<SocketAddr> = addr
+        .to_socket_addrs()
+        .map(|a| a.collect())
+        .unwrap_or_default();
+    let loopback = resolved.iter().all(|a| a.ip().is_loopback());
+    let local = addr;
     match &security.api_keys {
         Some(keys) => {
             let names: Vec<&str> = keys.iter().map(|k| k.name.as_str()).collect();
             tracing::info!(keys = ?names, "API keys required");
         }
-        None if local.ip().is_loopback() => {}
+        None if loopback => {}
         None if allow_anonymous => tracing::warn!(
             addr = %local,
             "listening on a non-loopback address WITHOUT API keys (--allow-anonymous): \

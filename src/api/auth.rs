@@ -544,3 +544,148 @@ pub(crate) async fn authenticate(
     }
     res.map(|inner| Body::new(HeldBody { inner, _slot: slot }))
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use axum::routing::get;
+    use tower::ServiceExt;
+
+    const KEY_A: &str = "gdk_aaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaa";
+    const KEY_B: &str = "gdk_bbbbbbbbbbbbbbbbbbbbbbbbbbbbbbbbbbbbbbbbbbbbbbbbbbbbbbbbbbbbbbbb";
+
+    #[test]
+    fn key_hash_is_sha256_hex() {
+        // FIPS 180-2 test vector.
+        assert_eq!(
+            key_hash_hex("abc"),
+            "ba7816bf8f01cfea414140de5dae2223b00361a396177a9cb410ff61f20015ad"
+        );
+    }
+
+    #[test]
+    fn verify_finds_the_key_by_its_hash_and_nothing_else() {
+        let keys = ApiKeys::from_clear([
+            ("lab-a", KEY_A, Some(2), None),
+            ("lab-b", KEY_B, None, Some(30)),
+        ])
+        .unwrap();
+        assert_eq!(keys.verify(KEY_A).map(|k| k.name.as_str()), Some("lab-a"));
+        assert_eq!(keys.verify(KEY_B).map(|k| k.name.as_str()), Some("lab-b"));
+        assert!(keys.verify("").is_none());
+        assert!(keys.verify(&KEY_A[..KEY_A.len() - 1]).is_none());
+        let defaults = KeyLimits {
+            max_concurrent_jobs: 5,
+            rate_per_minute: 60,
+        };
+        let a = keys.verify(KEY_A).unwrap().limits(defaults);
+        let b = keys.verify(KEY_B).unwrap().limits(defaults);
+        assert_eq!((a.max_concurrent_jobs, a.rate_per_minute), (2, 60));
+        assert_eq!((b.max_concurrent_jobs, b.rate_per_minute), (5, 30));
+    }
+
+    #[test]
+    fn keys_file_errors_name_the_entry_and_field() {
+        let good = key_hash_hex(KEY_A);
+        let cases = [
+            (
+                format!("[[key]]\nname = \"a\"\nsha256 = \"{}\"\n", &good[..60]),
+                "key[0].sha256",
+            ),
+            (
+                format!("[[key]]\nname = \"anonymous\"\nsha256 = \"{good}\"\n"),
+                "key[0].name",
+            ),
+            (
+                format!("[[key]]\nname = \"a b\"\nsha256 = \"{good}\"\n"),
+                "key[0].name",
+            ),
+            (
+                format!(
+                    "[[key]]\nname = \"a\"\nsha256 = \"{good}\"\n[[key]]\nname = \"a\"\nsha256 = \"{}\"\n",
+                    key_hash_hex(KEY_B)
+                ),
+                "key[1].name",
+            ),
+            (
+                format!("[[key]]\nname = \"a\"\nsha256 = \"{good}\"\n[[key]]\nname = \"b\"\nsha256 = \"{good}\"\n"),
+                "key[1].sha256",
+            ),
+            (
+                format!("[[key]]\nname = \"a\"\nsha256 = \"{good}\"\nrate = 3\n"),
+                "rate",
+            ),
+        ];
+        for (text, field) in cases {
+            let err = ApiKeys::parse(&text).unwrap_err();
+            assert!(err.contains(field), "{field} not in {err:?}");
+        }
+    }
+
+    #[test]
+    fn debug_shows_names_not_hashes() {
+        let keys = ApiKeys::from_clear([("lab-a", KEY_A, None, None)]).unwrap();
+        let shown = format!("{keys:?}");
+        assert!(shown.contains("lab-a"), "{shown}");
+        assert!(!shown.contains(&key_hash_hex(KEY_A)[..16]), "{shown}");
+    }
+
+    #[test]
+    fn generated_keys_are_256_random_bits() {
+        let a = generate_key().unwrap();
+        let b = generate_key().unwrap();
+        assert_ne!(a, b);
+        for k in [&a, &b] {
+            let digits = k.strip_prefix(KEY_PREFIX).unwrap();
+            assert_eq!(digits.len(), 64);
+            assert!(digits.bytes().all(|c| c.is_ascii_hexdigit()));
+        }
+    }
+
+    #[test]
+    fn bearer_scheme_is_case_insensitive() {
+        let mut h = HeaderMap::new();
+        assert_eq!(bearer_token(&h), None);
+        h.insert(
+            header::AUTHORIZATION,
+            HeaderValue::from_static("bEaReR  tok "),
+        );
+        assert_eq!(bearer_token(&h), Some("tok"));
+        h.insert(
+            header::AUTHORIZATION,
+            HeaderValue::from_static("Basic dXNlcjpwYXNz"),
+        );
+        assert_eq!(bearer_token(&h), Some(""));
+    }
+
+    /// The layer puts the key's principal into the request: a handler sees its name.
+    #[tokio::test]
+    async fn the_layer_sets_the_principal() {
+        let security = SecurityConfig {
+            api_keys: Some(ApiKeys::from_clear([("lab-a", KEY_A, None, None)]).unwrap()),
+            ..SecurityConfig::default()
+        };
+        let gate = Arc::new(Gate::new(&security, 1));
+        let app = axum::Router::new()
+            .route("/who", get(|p: Principal| async move { p.name }))
+            .route("/healthz", get(|p: Principal| async move { p.name }))
+            .layer(axum::middleware::from_fn_with_state(gate, authenticate));
+        let call = |path: &str, key: Option<&str>| {
+            let mut req = Request::builder().uri(path);
+            if let Some(k) = key {
+                req = req.header("authorization", format!("Bearer {k}"));
+            }
+            app.clone().oneshot(req.body(Body::empty()).unwrap())
+        };
+        let res = call("/who", Some(KEY_A)).await.unwrap();
+        assert_eq!(res.status(), StatusCode::OK);
+        let body = axum::body::to_bytes(res.into_body(), 1024).await.unwrap();
+        assert_eq!(&body[..], b"lab-a");
+        let res = call("/who", Some(KEY_B)).await.unwrap();
+        assert_eq!(res.status(), StatusCode::UNAUTHORIZED);
+        // Public routes run as anonymous.
+        let res = call("/healthz", None).await.unwrap();
+        let body = axum::body::to_bytes(res.into_body(), 1024).await.unwrap();
+        assert_eq!(&body[..], Principal::ANONYMOUS.as_bytes());
+    }
+}
