@@ -766,3 +766,21 @@ async fn keys_never_appear_in_the_log() {
     }
     let _ = std::fs::remove_dir_all(&dir);
 }
+
+#[test]
+fn the_document_asks_for_the_key_exactly_where_the_service_does() {
+    let doc = serde_json::to_value(geardyn::openapi()).unwrap();
+    assert_eq!(
+        doc["components"]["securitySchemes"]["api_key"]["scheme"],
+        "bearer"
+    );
+    for (method, path, _) in operations() {
+        let security = &doc["paths"][&path][method.to_lowercase()]["security"];
+        if is_public(&path) {
+            assert!(security.is_null(), "{method} {path} is public: {security}");
+        } else {
+            // The key, or nothing when the service runs without keys.
+            assert_eq!(security, &json!([{"api_key": []}, {}]), "{method} {path}");
+        }
+    }
+}

@@ -545,6 +545,49 @@ pub(crate) async fn authenticate(
     res.map(|inner| Body::new(HeldBody { inner, _slot: slot }))
 }
 
+/// Describes the key in the OpenAPI document: a bearer scheme `api_key`, asked for by every
+/// operation that needs one when keys are configured; `{}` beside it says that a service
+/// run without keys needs none.
+pub fn describe_in_openapi(doc: &mut utoipa::openapi::OpenApi) {
+    use utoipa::openapi::security::{
+        HttpAuthScheme, HttpBuilder, SecurityRequirement, SecurityScheme,
+    };
+    let components = doc.components.get_or_insert_with(Default::default);
+    components.add_security_scheme(
+        "api_key",
+        SecurityScheme::Http(
+            HttpBuilder::new()
+                .scheme(HttpAuthScheme::Bearer)
+                .description(Some(
+                    "An API key (`gdk_` and 64 hex digits) from `geardyn keys add`, when the \
+                     service runs with --api-keys-file; a missing or wrong key is a 401.",
+                ))
+                .build(),
+        ),
+    );
+    let defaults = SecurityConfig::default();
+    for (path, item) in doc.paths.paths.iter_mut() {
+        if !defaults.requires_key(path) {
+            continue;
+        }
+        for op in [
+            &mut item.get,
+            &mut item.put,
+            &mut item.post,
+            &mut item.delete,
+            &mut item.patch,
+        ]
+        .into_iter()
+        .flatten()
+        {
+            op.security = Some(vec![
+                SecurityRequirement::new("api_key", Vec::<String>::new()),
+                SecurityRequirement::default(),
+            ]);
+        }
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

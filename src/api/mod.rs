@@ -75,7 +75,9 @@ fn api_router() -> OpenApiRouter<AppState> {
 
 /// The OpenAPI document (what `gen-openapi` writes and `/openapi.json` serves).
 pub fn openapi_document() -> utoipa::openapi::OpenApi {
-    api_router().into_openapi()
+    let mut doc = api_router().into_openapi();
+    auth::describe_in_openapi(&mut doc);
+    doc
 }
 
 /// The whole service, ready to serve or to test without a server.
