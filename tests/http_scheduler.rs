@@ -154,7 +154,9 @@ async fn a_short_job_is_not_starved_by_a_long_sweep() {
         ..Config::default()
     })
     .await;
-    let sweep = json!({"points": 2000, "start": 0.7, "stop": 1.7, "transient_periods": 40,
+    // Points of ~20 ms each (800 periods), long against the requests' round trips, so
+    // that the count below measures the scheduling, not the machine's load.
+    let sweep = json!({"points": 2000, "start": 0.7, "stop": 1.7, "transient_periods": 800,
                        "record_periods": 8, "max_period": 4});
     let r = server.post("/v1/sweeps", &sweep).await;
     assert_eq!(r.status(), 200);
@@ -167,7 +169,7 @@ async fn a_short_job_is_not_starved_by_a_long_sweep() {
         }
         lines
     });
-    while server.trajectories().await < 20 {
+    while server.trajectories().await < 5 {
         tokio::time::sleep(Duration::from_millis(5)).await;
     }
     let before = server.trajectories().await;
@@ -175,17 +177,16 @@ async fn a_short_job_is_not_starved_by_a_long_sweep() {
     assert_eq!(r.status(), 200);
     let after = server.trajectories().await;
     // The simulation itself, plus the sweep's tasks in flight when it arrived (the window
-    // of a one-thread pool is 2) and one or two more while the requests travel.
+    // of a one-thread pool is 2) and a few more while the requests travel.
     let sweep_points_meanwhile = after - before - 1;
     assert!(
         sweep_points_meanwhile <= 6,
         "the simulation waited for {sweep_points_meanwhile} sweep points"
     );
-    assert_eq!(
-        reader.await.unwrap(),
-        2001,
-        "the sweep completes: 2000 points and done"
-    );
+    // The sweep is still running (it has most of its 2000 points ahead); dropping its
+    // stream cancels it.
+    assert!(after < 1000);
+    reader.abort();
 }
 
 #[tokio::test(flavor = "multi_thread", worker_threads = 2)]

@@ -6,6 +6,7 @@
 //! `dashboard`); each registers
 //! its handlers with utoipa-axum so that the OpenAPI document comes from the same code.
 
+pub mod auth;
 mod dashboard;
 mod error;
 mod figures;
@@ -18,6 +19,7 @@ pub mod ndjson;
 pub mod negotiate;
 mod pipeline;
 mod principal;
+pub mod security_headers;
 mod simulations;
 mod state;
 mod sweeps;
@@ -35,6 +37,7 @@ use axum::http::{header, StatusCode};
 use axum::middleware::{self, Next};
 use axum::response::{IntoResponse, Response};
 use axum::Router;
+use std::sync::Arc;
 use tower::ServiceBuilder;
 use tower_http::catch_panic::CatchPanicLayer;
 use tower_http::limit::RequestBodyLimitLayer;
@@ -75,13 +78,19 @@ fn api_router() -> OpenApiRouter<AppState> {
 
 /// The OpenAPI document (what `gen-openapi` writes and `/openapi.json` serves).
 pub fn openapi_document() -> utoipa::openapi::OpenApi {
-    api_router().into_openapi()
+    let mut doc = api_router().into_openapi();
+    auth::describe_in_openapi(&mut doc);
+    doc
 }
 
 /// The whole service, ready to serve or to test without a server.
 pub fn router(state: AppState) -> Router {
     let (routes, _doc) = api_router().split_for_parts();
     let body_limit = state.config().max_body_bytes;
+    let security = &state.config().security;
+    let gate = Arc::new(auth::Gate::new(security, state.config().retry_after_s));
+    let cors = security_headers::cors_layer(&security.cors_origins);
+    let policies = Arc::new(security_headers::PolicyCache::default());
     routes
         // Inside the router, where the matched route template is known.
         .route_layer(middleware::from_fn_with_state(
@@ -99,9 +108,20 @@ pub fn router(state: AppState) -> Router {
                         .make_span_with(DefaultMakeSpan::new().level(Level::INFO))
                         .on_response(DefaultOnResponse::new().level(Level::INFO)),
                 )
+                // On every response, the CORS preflight's and the 401's included.
+                .layer(middleware::from_fn_with_state(
+                    policies,
+                    security_headers::security_headers,
+                ))
+                // Above authentication: a preflight carries no key, and a 401 must reach
+                // the calling page readable.
+                .option_layer(cors)
                 // Turns every bare error response from below (axum's 405, the body limit's
                 // 413, a caught panic's 500) into problem+json; so it sits above them.
                 .layer(middleware::from_fn_with_state(state, ensure_problem_json))
+                // API keys and per-key quotas; before any route, so that an unknown path
+                // without a key is a 401 too (nothing can be probed).
+                .layer(middleware::from_fn_with_state(gate, auth::authenticate))
                 .layer(CatchPanicLayer::custom(|_| {
                     ApiError::Internal("the request handler failed unexpectedly".into())
                         .into_response()

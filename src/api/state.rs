@@ -18,6 +18,7 @@ use std::time::{Duration, Instant};
 use bytes::Bytes;
 use tokio::sync::oneshot;
 
+use super::auth::SecurityConfig;
 use super::error::ApiError;
 use super::metrics::Metrics;
 use crate::jobs::{Cancel, CancelReason, Limits, WorkCounters};
@@ -56,6 +57,8 @@ pub struct Config {
     pub limits: Limits,
     #[doc(hidden)]
     pub test_hooks: TestHooks,
+    /// API keys, per-key quotas and CORS origins (see `api::auth`).
+    pub security: SecurityConfig,
 }
 
 impl Default for Config {
@@ -71,6 +74,7 @@ impl Default for Config {
             stall_timeout_s: 60,
             limits: Limits::default(),
             test_hooks: TestHooks::default(),
+            security: SecurityConfig::default(),
         }
     }
 }
