@@ -1,7 +1,7 @@
 //! `geardyn`: the HTTP service. Configuration from flags and environment, tracing, and
 //! serving with graceful shutdown. Everything else is in the library.
 
-use std::io::{Read, Write};
+use std::io::{IsTerminal, Read, Write};
 use std::net::{SocketAddr, TcpStream, ToSocketAddrs};
 use std::process::ExitCode;
 use std::time::Duration;
@@ -50,8 +50,18 @@ struct Cli {
     /// Largest number of time-series samples in a simulation (422 over it).
     #[arg(long, env = "GEARDYN_MAX_SAMPLES", default_value_t = Limits::default().max_samples)]
     max_samples: u64,
+    /// Log line format on stderr: `text` (for people; coloured only when stderr is a
+    /// terminal) or `json` (one JSON object a line, for log collectors).
+    #[arg(long, env = "GEARDYN_LOG_FORMAT", value_enum, default_value_t = LogFormat::Text)]
+    log_format: LogFormat,
     #[command(subcommand)]
     command: Option<Command>,
+}
+
+#[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
+enum LogFormat {
+    Text,
+    Json,
 }
 
 #[derive(Debug, Subcommand)]
@@ -80,18 +90,31 @@ impl Cli {
     }
 }
 
+/// Request logs on stderr through `tracing`, filtered by `RUST_LOG`. ANSI colours only when
+/// stderr is a terminal: a file or a pipe gets plain text (or JSON lines).
+fn init_logging(format: LogFormat) {
+    let filter = EnvFilter::try_from_default_env()
+        .unwrap_or_else(|_| EnvFilter::new("geardyn=info,tower_http=info"));
+    let builder = tracing_subscriber::fmt()
+        .with_writer(std::io::stderr)
+        .with_env_filter(filter);
+    match format {
+        LogFormat::Text => builder.with_ansi(std::io::stderr().is_terminal()).init(),
+        LogFormat::Json => builder
+            .json()
+            .with_ansi(false)
+            .flatten_event(true)
+            .with_current_span(true)
+            .init(),
+    }
+}
+
 fn main() -> ExitCode {
     let cli = Cli::parse();
     if let Some(Command::Healthcheck) = cli.command {
         return healthcheck(&cli.addr);
     }
-    tracing_subscriber::fmt()
-        .with_writer(std::io::stderr)
-        .with_env_filter(
-            EnvFilter::try_from_default_env()
-                .unwrap_or_else(|_| EnvFilter::new("geardyn=info,tower_http=info")),
-        )
-        .init();
+    init_logging(cli.log_format);
     let runtime = match tokio::runtime::Builder::new_multi_thread()
         .enable_all()
         .build()

@@ -525,7 +525,7 @@ async fn bad_inputs_get_problem_json_naming_the_field() {
             r#"{"model":{"omega":"fast"}}"#.into(),
             422,
             Some("model.omega"),
-            "expected f64",
+            "expected a number, got the string",
         ),
         (
             "POST",
@@ -534,7 +534,7 @@ async fn bad_inputs_get_problem_json_naming_the_field() {
             r#"{"initial":[0,"a"]}"#.into(),
             422,
             Some("initial[1]"),
-            "invalid type",
+            "expected a number, got the string",
         ),
         (
             "POST",
@@ -543,7 +543,7 @@ async fn bad_inputs_get_problem_json_naming_the_field() {
             r#"{"transient_periods":-3}"#.into(),
             422,
             Some("transient_periods"),
-            "u64",
+            "expected a whole number, 0 or more, got the number -3",
         ),
         (
             "POST",

@@ -198,3 +198,60 @@ async fn mesh_stiffness_from_geometry_and_its_errors() {
         "{p}"
     );
 }
+
+#[tokio::test]
+async fn the_api_docs_page_is_served_from_the_binary_and_reads_our_openapi() {
+    let (base, client) = start().await;
+    let r = client.get(format!("{base}/docs/")).send().await.unwrap();
+    assert_eq!(r.status(), 200);
+    assert!(r.headers()["content-type"]
+        .to_str()
+        .unwrap()
+        .starts_with("text/html"));
+    let page = r.text().await.unwrap();
+    assert!(page.contains("swagger-ui"), "{page}");
+    // Every asset the page names is relative and served here.
+    let doc = page.clone();
+    let assets: Vec<&str> = doc
+        .split(['"', '\''])
+        .filter(|s| s.ends_with(".js") || s.ends_with(".css") || s.ends_with(".png"))
+        .collect();
+    assert!(assets.len() >= 3, "{assets:?}");
+    for asset in assets {
+        assert!(!asset.contains("://"), "external asset {asset}");
+        let r = client
+            .get(format!("{base}/docs/{}", asset.trim_start_matches("./")))
+            .send()
+            .await
+            .unwrap();
+        assert_eq!(r.status(), 200, "{asset}");
+    }
+    // The initializer points Swagger UI at this service's document.
+    let init = client
+        .get(format!("{base}/docs/swagger-initializer.js"))
+        .send()
+        .await
+        .unwrap()
+        .text()
+        .await
+        .unwrap();
+    assert!(init.contains("\"/openapi.json\""), "{init}");
+    // /docs redirects to /docs/; an unknown file is a problem document.
+    let r = reqwest::Client::builder()
+        .redirect(reqwest::redirect::Policy::none())
+        .build()
+        .unwrap()
+        .get(format!("{base}/docs"))
+        .send()
+        .await
+        .unwrap();
+    assert_eq!(r.status(), 308);
+    assert_eq!(r.headers()["location"], "/docs/");
+    let r = client
+        .get(format!("{base}/docs/nothing-here.js"))
+        .send()
+        .await
+        .unwrap();
+    assert_eq!(r.status(), 404);
+    assert_eq!(r.headers()["content-type"], "application/problem+json");
+}

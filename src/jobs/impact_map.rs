@@ -223,12 +223,40 @@ pub struct ImpactMapResult {
 
 /// Evenly spaced nodes over `range`, both ends included.
 pub fn grid_nodes(range: [f64; 2], n: u64) -> Vec<f64> {
-    if n <= 1 {
-        return vec![range[0]];
-    }
-    (0..n)
-        .map(|i| range[0] + (range[1] - range[0]) * i as f64 / (n - 1) as f64)
+    (0..n.max(1))
+        .map(|i| evenly_spaced(range[0], range[1], i, n))
         .collect()
+}
+
+/// Node `i` of `n` evenly spaced values from `start` to `stop` (both included):
+/// `start + i·(stop − start)/(n − 1)`, written as the weighted mean
+/// `((n − 1 − i)·start + i·stop)/(n − 1)` (the same number in exact arithmetic, but `stop` is
+/// hit exactly), then snapped to the shortest decimal of at most 12 significant digits within
+/// 4 ulps of the grid's scale, so that round nodes print round (`-0.6`, not
+/// `-0.6000000000000001`) while others (`1/3`) keep their nearest double. `n ≤ 1` gives `start`.
+pub fn evenly_spaced(start: f64, stop: f64, i: u64, n: u64) -> f64 {
+    if n <= 1 || i == 0 {
+        return start;
+    }
+    if i >= n - 1 {
+        return stop;
+    }
+    let last = (n - 1) as f64;
+    let (i, rest) = (i as f64, (n - 1 - i) as f64);
+    let value = (rest * start + i * stop) / last;
+    let scale = start.abs().max(stop.abs());
+    let tolerance = 4.0 * f64::EPSILON * scale;
+    if !value.is_finite() || !(tolerance > 0.0) {
+        return value;
+    }
+    if value.abs() <= tolerance {
+        return 0.0;
+    }
+    // The fewest significant digits that reproduce the value to within the tolerance.
+    (0..12)
+        .filter_map(|digits| format!("{value:.digits$e}").parse::<f64>().ok())
+        .find(|short| (short - value).abs() <= tolerance)
+        .unwrap_or(value)
 }
 
 impl ImpactMapSpec {

@@ -6,6 +6,7 @@ use std::time::Instant;
 use serde::{Deserialize, Serialize};
 use utoipa::ToSchema;
 
+use super::impact_map::evenly_spaced;
 use super::simulation::{
     check_initial, run_trajectory, RunSettings, Trajectory, TrajectoryOptions,
 };
@@ -141,7 +142,8 @@ pub struct SweepPoint {
     pub index: u64,
     /// The parameter's value.
     pub value: f64,
-    /// `up` or `down` (differs only for `direction: both`).
+    /// `up` when the value rises along this pass, `down` when it falls (a sweep whose `stop`
+    /// is below its `start` runs down).
     pub direction: SweepDirection,
     /// Periodic (with its period), chaotic, aperiodic or unbounded.
     pub motion: Motion,
@@ -192,22 +194,22 @@ impl SweepSpec {
         }
     }
 
-    /// The (value, direction) of stream position `index`.
+    /// The (value, direction) of stream position `index`. The direction says which way the
+    /// value moves along the pass: a sweep from 1.7 to 0.7 run `up` (from start to stop)
+    /// descends, so its points are labelled `down`.
     pub fn value_at(&self, index: u64) -> (f64, SweepDirection) {
         let n = self.points.max(1);
-        let frac = |i: u64| {
-            if n == 1 {
-                0.0
-            } else {
-                i as f64 / (n - 1) as f64
-            }
+        let at = |i: u64| evenly_spaced(self.start, self.stop, i, n);
+        let (forward, backward) = if self.stop >= self.start {
+            (SweepDirection::Up, SweepDirection::Down)
+        } else {
+            (SweepDirection::Down, SweepDirection::Up)
         };
-        let up = |i: u64| self.start + (self.stop - self.start) * frac(i);
         match self.direction {
-            SweepDirection::Up => (up(index), SweepDirection::Up),
-            SweepDirection::Down => (up(n - 1 - index), SweepDirection::Down),
-            SweepDirection::Both if index < n => (up(index), SweepDirection::Up),
-            SweepDirection::Both => (up(2 * n - 1 - index), SweepDirection::Down),
+            SweepDirection::Up => (at(index), forward),
+            SweepDirection::Down => (at(n - 1 - index), backward),
+            SweepDirection::Both if index < n => (at(index), forward),
+            SweepDirection::Both => (at(2 * n - 1 - index), backward),
         }
     }
 
