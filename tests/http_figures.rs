@@ -103,7 +103,10 @@ async fn impact_map_figure_and_cell_mapping_over_http() {
     let svg = post_svg(&client, format!("{base}/v1/impact-maps"), body).await;
     let doc = roxmltree::Document::parse(&svg).expect("well-formed SVG");
     assert!(doc.descendants().any(|n| n.has_tag_name("rect")));
-    assert!(svg.contains("attractor 0"), "legend of attractors");
+    assert!(
+        svg.contains("attractor (id: motion, impact state)") && svg.contains(">\n0: "),
+        "legend of attractors"
+    );
     // A whole-run window needs the direct method.
     let r = client
         .post(format!("{base}/v1/impact-maps"))
@@ -254,4 +257,74 @@ async fn the_api_docs_page_is_served_from_the_binary_and_reads_our_openapi() {
         .unwrap();
     assert_eq!(r.status(), 404);
     assert_eq!(r.headers()["content-type"], "application/problem+json");
+}
+
+#[tokio::test]
+async fn mesh_stiffness_figure_and_the_log_spectrum_over_http() {
+    let (base, client) = start().await;
+    let svg = post_svg(
+        &client,
+        format!("{base}/v1/mesh-stiffness"),
+        json!({"z1": 34, "z2": 34}),
+    )
+    .await;
+    let doc = roxmltree::Document::parse(&svg).expect("well-formed SVG");
+    let texts: Vec<&str> = doc
+        .descendants()
+        .filter(|n| n.has_tag_name("text"))
+        .filter_map(|n| n.text())
+        .map(str::trim)
+        .collect();
+    for t in [
+        "rectangular fit",
+        "Fourier fit",
+        "double-tooth zone",
+        "single-tooth zone",
+    ] {
+        assert!(texts.contains(&t), "{t}: {texts:?}");
+    }
+    // The caption names the pair.
+    assert!(
+        texts.iter().any(|t| t.contains("z1/z2 = 34/34")),
+        "{texts:?}"
+    );
+    // The contact ratio in the title is the JSON answer's.
+    let report: Value = client
+        .post(format!("{base}/v1/mesh-stiffness"))
+        .json(&json!({"z1": 34, "z2": 34}))
+        .send()
+        .await
+        .unwrap()
+        .json()
+        .await
+        .unwrap();
+    let eps = report["contact_ratio"].as_f64().unwrap();
+    assert!(
+        texts.iter().any(|t| t.contains(&format!("ε = {eps:.3}"))),
+        "{texts:?}"
+    );
+
+    // The spectrum panel on a log axis: decade labels (1e-N) instead of plain numbers.
+    let body = json!({"transient_periods": 100, "record_periods": 32, "max_period": 8});
+    let log = post_svg(
+        &client,
+        format!("{base}/v1/simulations?spectrum=log"),
+        body.clone(),
+    )
+    .await;
+    let linear = post_svg(&client, format!("{base}/v1/simulations"), body.clone()).await;
+    let decades = |svg: &str| svg.matches("1e-").count();
+    // (the caption's "rtol = 1e-9" is in both)
+    assert!(decades(&log) >= decades(&linear) + 2, "log axis labels");
+    // A wrong value is a 422 naming the parameter.
+    let r = client
+        .post(format!("{base}/v1/simulations?spectrum=loud"))
+        .header("accept", "image/svg+xml")
+        .json(&body)
+        .send()
+        .await
+        .unwrap();
+    assert_eq!(r.status(), 422);
+    let p: Value = r.json().await.unwrap();
+    assert_eq!(p["errors"][0]["field"], "spectrum");
 }

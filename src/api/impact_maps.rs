@@ -87,7 +87,7 @@ async fn create_impact_map(
                     true,
                     |_| ControlFlow::Continue(()),
                 )
-                .map(|r| figures::impact_map(&r, spec.x_range, spec.v_range))
+                .map(|r| figures::impact_map(&r, &spec))
             })
             .await??;
         return Ok(figures::svg_response(svg));

@@ -2,12 +2,16 @@
 //! geometry (potential-energy method), with fits ready for `model.stiffness`.
 
 use axum::extract::State;
+use axum::http::HeaderMap;
+use axum::response::{IntoResponse, Response};
 use axum::Json;
 use utoipa_axum::router::OpenApiRouter;
 use utoipa_axum::routes;
 
 use super::error::{ApiError, Problem};
+use super::figures;
 use super::json::ApiJson;
+use super::negotiate::{negotiate, Format};
 use super::state::{AppState, CancelOnDrop};
 use crate::jobs::JobError;
 use crate::model::gear_geometry::{GearGeometry, MeshStiffnessReport};
@@ -24,14 +28,20 @@ pub fn router() -> OpenApiRouter<AppState> {
 /// returns the contact ratio, the single-pair stiffness along the path of contact, the mesh
 /// stiffness k(θ) over one mesh period, its mean k_m, and a dimensionless rectangular fit
 /// (ε, a, b) and Fourier fit, each with its error, ready to paste into `model.stiffness`.
-/// Fields are named without a prefix (`z1`, `module_mm`, …) in errors.
+/// Fields are named without a prefix (`z1`, `module_mm`, …) in errors. With
+/// `Accept: image/svg+xml` the answer is the figure: k(θ)/k_m over one mesh period with the
+/// double- and single-tooth zones and both fits.
 #[utoipa::path(
     post,
     path = "/v1/mesh-stiffness",
     tag = "mesh-stiffness",
     request_body(content = GearGeometry, content_type = "application/json"),
     responses(
-        (status = 200, description = "The stiffness and its fits.", body = MeshStiffnessReport),
+        (status = 200, description = "The stiffness and its fits; with `Accept: image/svg+xml` their figure.",
+            content(
+                (MeshStiffnessReport = "application/json"),
+                (String = "image/svg+xml"),
+            )),
         (status = 400, description = "The body is not valid JSON.", body = Problem, content_type = "application/problem+json"),
         (status = 413, description = "The body is over the size limit.", body = Problem, content_type = "application/problem+json"),
         (status = 415, description = "The body is not declared as JSON.", body = Problem, content_type = "application/problem+json"),
@@ -42,8 +52,10 @@ pub fn router() -> OpenApiRouter<AppState> {
 )]
 async fn create_mesh_stiffness(
     State(state): State<AppState>,
+    headers: HeaderMap,
     ApiJson(gear): ApiJson<GearGeometry>,
-) -> Result<Json<MeshStiffnessReport>, ApiError> {
+) -> Result<Response, ApiError> {
+    let format = negotiate(&headers, &[Format::Json, Format::Svg]);
     // Problems are named at the top level: the body is the gear pair itself.
     let mut problems = Problems::default();
     gear.validate("", &mut problems);
@@ -58,9 +70,15 @@ async fn create_mesh_stiffness(
         .map_err(|p| ApiError::from(JobError::Invalid(p)))?;
     let job = state.admit()?;
     let _cancel_on_drop = CancelOnDrop(job.cancel().clone());
+    let figure_of = gear.clone();
     let report = job
         .run(move |_| gear.mesh_stiffness_at("").map_err(strip))
         .await?
         .map_err(|p| ApiError::from(JobError::Invalid(p)))?;
-    Ok(Json(report))
+    if format == Format::Svg {
+        return Ok(figures::svg_response(figures::mesh_stiffness(
+            &report, &figure_of,
+        )));
+    }
+    Ok(Json(report).into_response())
 }

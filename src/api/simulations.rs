@@ -29,6 +29,7 @@ pub fn router() -> OpenApiRouter<AppState> {
     post,
     path = "/v1/simulations",
     tag = "simulations",
+    params(figures::FigureQuery),
     request_body(content = SimulationSpec, content_type = "application/json"),
     responses(
         (status = 200, description = "The analysed trajectory; with `Accept: image/svg+xml` its four panels (time series, phase portrait with the Poincaré points, Poincaré map, amplitude spectrum; a time series and the spectrum are computed for the figure when not asked for).",
@@ -47,6 +48,7 @@ pub fn router() -> OpenApiRouter<AppState> {
 async fn create_simulation(
     State(state): State<AppState>,
     headers: HeaderMap,
+    figure: figures::FigureQuery,
     ApiJson(mut spec): ApiJson<SimulationSpec>,
 ) -> Result<Response, ApiError> {
     let format = negotiate(&headers, &[Format::Json, Format::Svg]);
@@ -65,10 +67,8 @@ async fn create_simulation(
     if format == Format::Svg {
         let svg = job
             .run(move |ctx| {
-                jobs::simulate(&spec, ctx.limits, ctx.cancel, ctx.counters).map(|r| {
-                    let title = format!("Ω = {}, ζ = {}", spec.model.omega, spec.model.zeta);
-                    figures::simulation(&r, &title)
-                })
+                jobs::simulate(&spec, ctx.limits, ctx.cancel, ctx.counters)
+                    .map(|r| figures::simulation(&r, &spec, figure))
             })
             .await??;
         return Ok(figures::svg_response(svg));

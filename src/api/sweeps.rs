@@ -79,7 +79,7 @@ async fn create_sweep(
                     points.push(p);
                     ControlFlow::Continue(())
                 })
-                .map(|_| figures::sweep(spec.parameter, &points))
+                .map(|_| figures::sweep(&spec, &points))
             })
             .await??;
         return Ok(figures::svg_response(svg));

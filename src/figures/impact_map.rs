@@ -1,14 +1,9 @@
 //! The impact map (or basin map) over a grid of initial states.
 
-use super::{
-    draw_legend, entry_colour, plottable, render, state_colour, tick_label, width, FONT, OTHER,
-};
+use super::{axes, chart_on, entry_colours, framed_figure, plottable, OTHER};
 use plotters::prelude::*;
 
-const WIDTH: u32 = 1000;
-const HEIGHT: u32 = 720;
-const LEGEND_WIDTH: u32 = 260;
-
+const PLOT_HEIGHT: u32 = 620;
 /// Node geometry along one axis: first centre, step between centres, half the cell width.
 struct Axis {
     first: f64,
@@ -52,97 +47,83 @@ impl Axis {
     }
 }
 
+/// What [`impact_map_svg`] draws.
+pub struct ImpactMapFigure<'a> {
+    /// `[first, last]` node of `x₀` (both included).
+    pub x_range: [f64; 2],
+    /// `[first, last]` node of `x'₀` (both included).
+    pub v_range: [f64; 2],
+    pub nx: usize,
+    pub ny: usize,
+    /// Row-major: `cells[j * nx + i]` is the node `(x_i, v_j)`, `v_j` from `v_range[0]`
+    /// (bottom) to `v_range[1]` (top); each value indexes `legend`.
+    pub cells: &'a [usize],
+    /// The entries' names: impact-state names get their fixed colours, others (attractors)
+    /// palette colours in order.
+    pub legend: &'a [&'a str],
+    /// What the legend lists ("impact state", "attractor").
+    pub heading: &'a str,
+    pub title: &'a str,
+    /// The model's parameters, below the legend.
+    pub caption: &'a str,
+}
+
 /// A coloured grid of `nx × ny` initial states `(x0, x0')` with a legend.
 ///
-/// `cells` is row-major: `cells[j * nx + i]` is the node `(x_i, v_j)`, `x_i` running from
-/// `x_range[0]` to `x_range[1]` and `v_j` from `v_range[0]` (bottom) to `v_range[1]` (top),
-/// both ends included. Each value indexes `legend` (impact-state names get their fixed colours,
-/// other names, such as attractor ids, palette colours); an index outside `legend` is drawn grey
-/// and listed as `other`; missing cells (fewer than `nx × ny`) are left blank. Runs of equal
-/// cells in a row are drawn as one `<rect>`. Legend entries read `name (count)`.
-pub fn impact_map_svg(
-    x_range: [f64; 2],
-    v_range: [f64; 2],
-    nx: usize,
-    ny: usize,
-    cells: &[usize],
-    legend: &[&str],
-    title: &str,
-) -> String {
-    let xa = Axis::new(x_range, nx);
-    let va = Axis::new(v_range, ny);
+/// An index outside `legend` is drawn grey and listed as `other`; missing cells (fewer than
+/// `nx × ny`) are left blank. Runs of equal cells in a row are drawn as one `<rect>`. Legend
+/// entries read `name (count)`.
+pub fn impact_map_svg(f: &ImpactMapFigure) -> String {
+    let (nx, ny, legend) = (f.nx, f.ny, f.legend);
+    let xa = Axis::new(f.x_range, nx);
+    let va = Axis::new(f.v_range, ny);
     let used = nx
         .checked_mul(ny)
-        .map_or(cells.len(), |n| n.min(cells.len()));
-    let cells = &cells[..used];
-    let colours: Vec<RGBColor> = legend
+        .map_or(f.cells.len(), |n| n.min(f.cells.len()));
+    let cells = &f.cells[..used];
+    let colours = entry_colours(legend);
+    let colour = |c: usize| colours.get(c).copied().unwrap_or(OTHER);
+    let mut counts = vec![0usize; legend.len() + 1];
+    for &c in cells {
+        counts[c.min(legend.len())] += 1;
+    }
+    let mut entries: Vec<(String, RGBColor)> = legend
         .iter()
         .enumerate()
-        .map(|(k, s)| entry_colour(s, k))
+        .map(|(k, name)| (format!("{name} ({})", counts[k]), colours[k]))
         .collect();
-    let colour = |c: usize| colours.get(c).copied().unwrap_or(OTHER);
+    if counts[legend.len()] > 0 {
+        entries.push((format!("other ({})", counts[legend.len()]), OTHER));
+    }
 
-    render((WIDTH, HEIGHT), |root| {
-        root.fill(&WHITE)?;
-        let body = root.titled(title, (FONT, 22))?;
-        let (plot, legend_area) = body.split_horizontally(WIDTH - LEGEND_WIDTH);
-        let mut chart = ChartBuilder::on(&plot)
-            .margin(12)
-            .x_label_area_size(46)
-            .y_label_area_size(66)
-            .build_cartesian_2d(xa.range(), va.range())?;
-        let (xw, yw) = (width(chart.x_range()), width(chart.y_range()));
-        let xf = move |v: &f64| tick_label(*v, xw);
-        let yf = move |v: &f64| tick_label(*v, yw);
-        chart
-            .configure_mesh()
-            .x_label_formatter(&xf)
-            .y_label_formatter(&yf)
-            .disable_mesh()
-            .x_desc("x₀")
-            .y_desc("x'₀")
-            .axis_desc_style((FONT, 18))
-            .label_style((FONT, 13))
-            .draw()?;
-
-        if nx > 0 {
-            for (j, row) in cells.chunks(nx).enumerate() {
-                let (v_lo, v_hi) = (va.centre(j) - va.half, va.centre(j) + va.half);
-                let mut i = 0;
-                while i < row.len() {
-                    let mut end = i + 1;
-                    while end < row.len() && row[end] == row[i] {
-                        end += 1;
+    framed_figure(
+        PLOT_HEIGHT,
+        f.title,
+        Some((f.heading, &entries)),
+        f.caption,
+        |plot, fonts| {
+            let mut chart = chart_on(plot, fonts, None, xa.range(), va.range())?;
+            axes(&mut chart, fonts, "x₀", "x'₀", false, None)?;
+            if nx > 0 {
+                for (j, row) in cells.chunks(nx).enumerate() {
+                    let (v_lo, v_hi) = (va.centre(j) - va.half, va.centre(j) + va.half);
+                    let mut i = 0;
+                    while i < row.len() {
+                        let mut end = i + 1;
+                        while end < row.len() && row[end] == row[i] {
+                            end += 1;
+                        }
+                        let (x_a, x_b) = (xa.centre(i), xa.centre(end - 1));
+                        let (x_lo, x_hi) = (x_a.min(x_b) - xa.half, x_a.max(x_b) + xa.half);
+                        chart.draw_series(std::iter::once(Rectangle::new(
+                            [(x_lo, v_lo), (x_hi, v_hi)],
+                            colour(row[i]).filled(),
+                        )))?;
+                        i = end;
                     }
-                    let (x_a, x_b) = (xa.centre(i), xa.centre(end - 1));
-                    let (x_lo, x_hi) = (x_a.min(x_b) - xa.half, x_a.max(x_b) + xa.half);
-                    chart.draw_series(std::iter::once(Rectangle::new(
-                        [(x_lo, v_lo), (x_hi, v_hi)],
-                        colour(row[i]).filled(),
-                    )))?;
-                    i = end;
                 }
             }
-        }
-
-        let mut counts = vec![0usize; legend.len() + 1];
-        for &c in cells {
-            counts[c.min(legend.len())] += 1;
-        }
-        let mut entries: Vec<(String, RGBColor)> = legend
-            .iter()
-            .enumerate()
-            .map(|(k, name)| (format!("{name} ({})", counts[k]), colours[k]))
-            .collect();
-        if counts[legend.len()] > 0 {
-            entries.push((format!("other ({})", counts[legend.len()]), OTHER));
-        }
-        let heading = if !legend.is_empty() && legend.iter().all(|s| state_colour(s).is_some()) {
-            "impact state"
-        } else {
-            "attractor"
-        };
-        draw_legend(&legend_area, heading, &entries)?;
-        Ok(())
-    })
+            Ok(())
+        },
+    )
 }

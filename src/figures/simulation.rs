@@ -1,9 +1,19 @@
 //! The four standard panels of one simulation.
 
-use super::{axis_range, plottable, render, tick_label, width, FONT, GRID};
-use plotters::coord::types::RangedCoordf64;
-use plotters::coord::Shift;
+use super::{
+    axes, axis_range, chart_on, framed_figure, plottable, tick_label, Chart, BLUE, OTHER,
+    VERMILLION,
+};
 use plotters::prelude::*;
+
+/// How the spectrum panel's amplitude axis is scaled.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum SpectrumScale {
+    #[default]
+    Linear,
+    /// log10 of the amplitude, down to six decades below the largest line.
+    Log,
+}
 
 /// What [`simulation_svg`] draws. Slices of unequal length are paired up to the shorter one.
 pub struct SimulationFigure<'a> {
@@ -21,106 +31,161 @@ pub struct SimulationFigure<'a> {
     pub amplitude: &'a [f64],
     /// Figure title (e.g. the motion and impact state).
     pub title: &'a str,
+    /// The model's parameters, at the bottom.
+    pub caption: &'a str,
+    pub spectrum_scale: SpectrumScale,
 }
 
-const WIDTH: u32 = 1100;
-const HEIGHT: u32 = 860;
-const LINE: RGBColor = RGBColor(31, 119, 180);
-const POINT: RGBColor = RGBColor(214, 39, 40);
-const BACKLASH: RGBColor = RGBColor(150, 150, 150);
+const PLOT_HEIGHT: u32 = 820;
+const LINE: RGBColor = BLUE;
+const POINT: RGBColor = VERMILLION;
+const BACKLASH: RGBColor = OTHER;
+/// Decades shown below the largest line on a log spectrum.
+const LOG_DECADES: f64 = 6.0;
 
-/// The four panels in a 2×2 grid: time series `x(τ)`; phase portrait `(x, x')` with the
-/// Poincaré points marked; Poincaré map; amplitude spectrum against `ω/Ω` (shown up to the
-/// last whole multiple of Ω with a line above 0.1 % of the peak, at least 2Ω).
+/// The four panels in a 2×2 grid, lettered: (a) time series `x(τ)`; (b) phase portrait
+/// `(x, x')` with the Poincaré points marked; (c) Poincaré map; (d) amplitude spectrum against
+/// `ω/Ω` without the mean (the line at ω = 0; its value, the mean of the time series, is in the
+/// panel's caption), shown up to the last whole multiple of Ω with a line above 0.1 % of the
+/// peak (at least 2Ω), on a linear or log10 amplitude axis.
 ///
 /// The backlash boundaries `x = ±1` are drawn as thin grey lines where they fall inside a
 /// panel. Each Poincaré point is one `<circle>` on the phase portrait and one on the Poincaré
 /// map, so the figure has `2 × poincare.len()` circles (finite points only).
 pub fn simulation_svg(f: &SimulationFigure) -> String {
-    render((WIDTH, HEIGHT), |root| {
-        root.fill(&WHITE)?;
-        let body = root.titled(f.title, (FONT, 22))?;
-        let panels = body.split_evenly((2, 2));
-
-        let series: Vec<(f64, f64)> = f
-            .tau
-            .iter()
-            .zip(f.x)
-            .map(|(&t, &x)| (t, x))
-            .filter(|&(t, x)| plottable(t) && plottable(x))
-            .collect();
-        let phase: Vec<(f64, f64)> =
-            f.x.iter()
-                .zip(f.v)
-                .map(|(&x, &v)| (x, v))
+    let entries = [
+        ("trajectory".to_string(), LINE),
+        ("Poincaré points (τ = nT)".to_string(), POINT),
+        ("backlash ends x = ±1".to_string(), BACKLASH),
+    ];
+    framed_figure(
+        PLOT_HEIGHT,
+        f.title,
+        Some(("marks", &entries)),
+        f.caption,
+        |plot, fonts| {
+            let panels = plot.split_evenly((2, 2));
+            let series: Vec<(f64, f64)> = f
+                .tau
+                .iter()
+                .zip(f.x)
+                .map(|(&t, &x)| (t, x))
+                .filter(|&(t, x)| plottable(t) && plottable(x))
+                .collect();
+            let phase: Vec<(f64, f64)> =
+                f.x.iter()
+                    .zip(f.v)
+                    .map(|(&x, &v)| (x, v))
+                    .filter(|&(x, v)| plottable(x) && plottable(v))
+                    .collect();
+            let poincare: Vec<(f64, f64)> = f
+                .poincare
+                .iter()
+                .map(|p| (p[0], p[1]))
                 .filter(|&(x, v)| plottable(x) && plottable(v))
                 .collect();
-        let poincare: Vec<(f64, f64)> = f
-            .poincare
-            .iter()
-            .map(|p| (p[0], p[1]))
-            .filter(|&(x, v)| plottable(x) && plottable(v))
-            .collect();
-        let spectrum: Vec<(f64, f64)> = f
-            .frequency
-            .iter()
-            .zip(f.amplitude)
-            .map(|(&w, &a)| (w, a))
-            .filter(|&(w, a)| plottable(w) && plottable(a))
-            .collect();
+            let spectrum: Vec<(f64, f64)> = f
+                .frequency
+                .iter()
+                .zip(f.amplitude)
+                .map(|(&w, &a)| (w, a))
+                // ω = 0 is the mean: left out, it would dwarf every line.
+                .filter(|&(w, a)| plottable(w) && plottable(a) && w > 0.0)
+                .collect();
 
-        // Time series.
-        {
-            let xr = axis_range(series.iter().map(|p| p.0), 0.0);
-            let yr = axis_range(series.iter().map(|p| p.1), 0.05);
-            let mut chart = panel(&panels[0], "Time series", xr, yr.clone())?;
-            mesh(&mut chart, "τ", "x")?;
-            backlash_lines(&mut chart, yr, true)?;
-            chart.draw_series(LineSeries::new(
-                series.iter().copied(),
-                LINE.stroke_width(1),
-            ))?;
-        }
-        // Phase portrait with the Poincaré points marked.
-        {
-            let xr = axis_range(phase.iter().chain(&poincare).map(|p| p.0), 0.05);
-            let yr = axis_range(phase.iter().chain(&poincare).map(|p| p.1), 0.05);
-            let mut chart = panel(
-                &panels[1],
-                "Phase portrait (• Poincaré points)",
-                xr.clone(),
-                yr,
-            )?;
-            mesh(&mut chart, "x", "x'")?;
-            backlash_lines(&mut chart, xr, false)?;
-            chart.draw_series(LineSeries::new(phase.iter().copied(), LINE.stroke_width(1)))?;
-            chart.draw_series(poincare.iter().map(|&p| Circle::new(p, 3, POINT.filled())))?;
-        }
-        // Poincaré map.
-        {
-            let xr = axis_range(poincare.iter().map(|p| p.0), 0.05);
-            let yr = axis_range(poincare.iter().map(|p| p.1), 0.05);
-            let mut chart = panel(&panels[2], "Poincaré map (τ = nT)", xr.clone(), yr)?;
-            mesh(&mut chart, "x", "x'")?;
-            backlash_lines(&mut chart, xr, false)?;
-            chart.draw_series(poincare.iter().map(|&p| Circle::new(p, 3, POINT.filled())))?;
-        }
-        // Amplitude spectrum, up to the last whole multiple of Ω that holds a line.
-        {
-            let limit = spectrum_limit(&spectrum);
-            let spectrum: Vec<(f64, f64)> = spectrum.into_iter().filter(|p| p.0 <= limit).collect();
-            let xr = axis_range(spectrum.iter().map(|p| p.0), 0.0);
-            let top = axis_range(spectrum.iter().map(|p| p.1), 0.0).end;
-            let yr = 0.0..if top > 0.0 { top * 1.05 } else { 1.0 };
-            let mut chart = panel(&panels[3], "Amplitude spectrum", xr, yr)?;
-            mesh(&mut chart, "ω/Ω", "amplitude of x")?;
-            chart.draw_series(LineSeries::new(
-                spectrum.iter().copied(),
-                LINE.stroke_width(1),
-            ))?;
-        }
-        Ok(())
-    })
+            // Time series.
+            {
+                let xr = axis_range(series.iter().map(|p| p.0), 0.0);
+                let yr = axis_range(series.iter().map(|p| p.1), 0.05);
+                let mut chart =
+                    chart_on(&panels[0], fonts, Some("(a) time series"), xr, yr.clone())?;
+                axes(&mut chart, fonts, "τ", "x", true, None)?;
+                backlash_lines(&mut chart, yr, true)?;
+                chart.draw_series(LineSeries::new(
+                    series.iter().copied(),
+                    LINE.stroke_width(1),
+                ))?;
+            }
+            // Phase portrait with the Poincaré points marked.
+            {
+                let xr = axis_range(phase.iter().chain(&poincare).map(|p| p.0), 0.05);
+                let yr = axis_range(phase.iter().chain(&poincare).map(|p| p.1), 0.05);
+                let mut chart = chart_on(
+                    &panels[1],
+                    fonts,
+                    Some("(b) phase portrait"),
+                    xr.clone(),
+                    yr,
+                )?;
+                axes(&mut chart, fonts, "x", "x'", true, None)?;
+                backlash_lines(&mut chart, xr, false)?;
+                chart.draw_series(LineSeries::new(phase.iter().copied(), LINE.stroke_width(1)))?;
+                chart.draw_series(poincare.iter().map(|&p| Circle::new(p, 3, POINT.filled())))?;
+            }
+            // Poincaré map.
+            {
+                let xr = axis_range(poincare.iter().map(|p| p.0), 0.05);
+                let yr = axis_range(poincare.iter().map(|p| p.1), 0.05);
+                let mut chart = chart_on(
+                    &panels[2],
+                    fonts,
+                    Some("(c) Poincaré map, τ = nT"),
+                    xr.clone(),
+                    yr,
+                )?;
+                axes(&mut chart, fonts, "x", "x'", true, None)?;
+                backlash_lines(&mut chart, xr, false)?;
+                chart.draw_series(poincare.iter().map(|&p| Circle::new(p, 3, POINT.filled())))?;
+            }
+            // Amplitude spectrum without the mean, up to the last whole multiple of Ω that
+            // holds a line.
+            {
+                let limit = spectrum_limit(&spectrum);
+                let spectrum: Vec<(f64, f64)> =
+                    spectrum.into_iter().filter(|p| p.0 <= limit).collect();
+                let mean = {
+                    let xs: Vec<f64> = f.x.iter().copied().filter(|v| plottable(*v)).collect();
+                    (!xs.is_empty()).then(|| xs.iter().sum::<f64>() / xs.len() as f64)
+                };
+                let caption = match mean {
+                    Some(m) => format!("(d) spectrum, mean {}", tick_label(m, m.abs().max(1e-3))),
+                    None => "(d) spectrum".to_string(),
+                };
+                let xr = axis_range(spectrum.iter().map(|p| p.0), 0.0);
+                match f.spectrum_scale {
+                    SpectrumScale::Linear => {
+                        let top = axis_range(spectrum.iter().map(|p| p.1), 0.0).end;
+                        let yr = 0.0..if top > 0.0 { top * 1.05 } else { 1.0 };
+                        let mut chart = chart_on(&panels[3], fonts, Some(&caption), xr, yr)?;
+                        axes(&mut chart, fonts, "ω/Ω", "amplitude of x", true, None)?;
+                        chart.draw_series(LineSeries::new(spectrum, LINE.stroke_width(1)))?;
+                    }
+                    SpectrumScale::Log => {
+                        let peak = spectrum.iter().map(|p| p.1.abs()).fold(0.0, f64::max);
+                        let top = if peak > 0.0 { peak.log10().ceil() } else { 0.0 };
+                        let floor = top - LOG_DECADES;
+                        let logged: Vec<(f64, f64)> = spectrum
+                            .iter()
+                            .map(|&(w, a)| (w, if a > 0.0 { a.log10().max(floor) } else { floor }))
+                            .collect();
+                        let mut chart =
+                            chart_on(&panels[3], fonts, Some(&caption), xr, floor..top)?;
+                        let power = |v: &f64| power_label(*v);
+                        axes(
+                            &mut chart,
+                            fonts,
+                            "ω/Ω",
+                            "amplitude of x",
+                            true,
+                            Some(&power),
+                        )?;
+                        chart.draw_series(LineSeries::new(logged, LINE.stroke_width(1)))?;
+                    }
+                }
+            }
+            Ok(())
+        },
+    )
 }
 
 /// The highest frequency shown: the last frequency whose amplitude reaches 0.1 % of the
@@ -140,40 +205,13 @@ fn spectrum_limit(spectrum: &[(f64, f64)]) -> f64 {
     }
 }
 
-type Chart<'a, 'b> = ChartContext<'a, SVGBackend<'b>, Cartesian2d<RangedCoordf64, RangedCoordf64>>;
-
-fn panel<'a, 'b>(
-    area: &'a DrawingArea<SVGBackend<'b>, Shift>,
-    caption: &str,
-    x: std::ops::Range<f64>,
-    y: std::ops::Range<f64>,
-) -> Result<Chart<'a, 'b>, Box<dyn std::error::Error>> {
-    Ok(ChartBuilder::on(area)
-        .caption(caption, (FONT, 16))
-        .margin(12)
-        .x_label_area_size(42)
-        .y_label_area_size(62)
-        .build_cartesian_2d(x, y)?)
-}
-
-fn mesh(chart: &mut Chart, x: &str, y: &str) -> Result<(), Box<dyn std::error::Error>> {
-    let (xw, yw) = (width(chart.x_range()), width(chart.y_range()));
-    let xf = move |v: &f64| tick_label(*v, xw);
-    let yf = move |v: &f64| tick_label(*v, yw);
-    chart
-        .configure_mesh()
-        .x_label_formatter(&xf)
-        .y_label_formatter(&yf)
-        .max_light_lines(0)
-        .bold_line_style(GRID)
-        .x_labels(6)
-        .y_labels(6)
-        .x_desc(x)
-        .y_desc(y)
-        .axis_desc_style((FONT, 16))
-        .label_style((FONT, 12))
-        .draw()?;
-    Ok(())
+/// A tick of a log10 axis: `1e-3` on whole decades, the value itself between them.
+fn power_label(v: f64) -> String {
+    if (v - v.round()).abs() < 1e-9 {
+        format!("1e{}", v.round() as i64)
+    } else {
+        tick_label(10f64.powf(v), 10f64.powf(v))
+    }
 }
 
 /// Thin lines at `x = ±1` (the ends of the backlash) where inside `range`: horizontal on a

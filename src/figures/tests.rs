@@ -1,6 +1,7 @@
 //! The figures parse as XML, plot one element per input point and carry their labels.
 
 use super::*;
+use plotters::style::RGBColor;
 
 /// One element of a parsed figure: tag name, `fill` attribute and text content.
 struct El {
@@ -27,6 +28,30 @@ fn parse(svg: &str) -> Vec<El> {
             text: n.text().unwrap_or("").trim().to_string(),
         })
         .collect()
+}
+
+/// The impact map with the legend headed as the API heads it.
+fn imap(
+    x_range: [f64; 2],
+    v_range: [f64; 2],
+    nx: usize,
+    ny: usize,
+    cells: &[usize],
+    legend: &[&str],
+    title: &str,
+) -> String {
+    let states = !legend.is_empty() && legend.iter().all(|s| state_colour(s).is_some());
+    impact_map_svg(&ImpactMapFigure {
+        x_range,
+        v_range,
+        nx,
+        ny,
+        cells,
+        legend,
+        heading: if states { "impact state" } else { "attractor" },
+        title,
+        caption: "",
+    })
 }
 
 fn count(doc: &[El], tag: &str) -> usize {
@@ -89,6 +114,8 @@ fn simulation_plots_each_poincare_point_twice_and_labels_the_axes() {
         frequency: &frequency,
         amplitude: &amplitude,
         title: "periodic (period 2), single-sided",
+        caption: "",
+        spectrum_scale: SpectrumScale::Linear,
     });
     let doc = parse(&svg);
     // Marked on the phase portrait and plotted on the Poincaré map.
@@ -100,9 +127,19 @@ fn simulation_plots_each_poincare_point_twice_and_labels_the_axes() {
             texts(&doc)
         );
     }
-    for caption in ["Time series", "Poincaré map (τ = nT)", "Amplitude spectrum"] {
+    // Panel letters in order, each starting its panel's caption.
+    for (letter, caption) in [
+        ("(a)", "(a) time series"),
+        ("(b)", "(b) phase portrait"),
+        ("(c)", "(c) Poincaré map, τ = nT"),
+    ] {
         assert!(has_text(&doc, caption), "no caption {caption:?}");
+        assert_eq!(
+            texts(&doc).iter().filter(|t| t.starts_with(letter)).count(),
+            1
+        );
     }
+    assert!(texts(&doc).iter().any(|t| t.starts_with("(d) spectrum")));
     // The spectrum axis stops at 2Ω: nothing above 0.1 % of the peak lies beyond it.
     assert!(
         has_text(&doc, "2") && !has_text(&doc, "7.5") && !has_text(&doc, "5"),
@@ -147,6 +184,8 @@ fn simulation_survives_empty_degenerate_and_mismatched_input() {
             frequency: &empty,
             amplitude: &empty,
             title: "",
+            caption: "",
+            spectrum_scale: SpectrumScale::Linear,
         });
         let doc = parse(&svg);
         assert_eq!(count(&doc, "circle"), circles, "{poincare:?}");
@@ -164,9 +203,11 @@ fn titles_are_escaped() {
         frequency: &[],
         amplitude: &[],
         title: "a < b & \"c\" > 'd'",
+        caption: "",
+        spectrum_scale: SpectrumScale::Linear,
     });
     assert!(has_text(&parse(&svg), "a < b & \"c\" > 'd'"));
-    let svg = impact_map_svg([0.0, 1.0], [0.0, 1.0], 1, 1, &[0], &["<x&y>"], "<&>");
+    let svg = imap([0.0, 1.0], [0.0, 1.0], 1, 1, &[0], &["<x&y>"], "<&>");
     let doc = parse(&svg);
     assert!(has_text(&doc, "<&>"));
     assert!(has_text(&doc, "<x&y> (1)"));
@@ -204,7 +245,7 @@ fn bifurcation_plots_one_circle_per_point_coloured_by_impact_with_a_legend() {
             x: &a,
         },
     ];
-    let doc = parse(&bifurcation_svg("omega", &columns));
+    let doc = parse(&bifurcation_svg("omega", &columns, ""));
     assert_eq!(count(&doc, "circle"), a.len() + b.len() + c.len() + a.len());
     assert_eq!(count_fill(&doc, "circle", &state_hex("no-impact")), 2);
     assert_eq!(count_fill(&doc, "circle", &state_hex("single-sided")), 6);
@@ -241,6 +282,7 @@ fn bifurcation_axis_uses_the_papers_notation() {
                 impact: "no-impact",
                 x: &[1.0],
             }],
+            "",
         ));
         assert!(has_text(&doc, symbol), "{parameter} -> {symbol}");
     }
@@ -248,7 +290,7 @@ fn bifurcation_axis_uses_the_papers_notation() {
 
 #[test]
 fn bifurcation_survives_degenerate_input_and_lists_unknown_states() {
-    let doc = parse(&bifurcation_svg("omega", &[]));
+    let doc = parse(&bifurcation_svg("omega", &[], ""));
     assert_eq!(count(&doc, "circle"), 0);
     for state in IMPACT_STATES {
         assert!(has_text(&doc, state));
@@ -262,6 +304,7 @@ fn bifurcation_survives_degenerate_input_and_lists_unknown_states() {
             impact: "single-sided",
             x: &same,
         }],
+        "",
     ));
     assert_eq!(count(&doc, "circle"), 64);
     // All parameter values equal and zero.
@@ -298,12 +341,12 @@ fn bifurcation_survives_degenerate_input_and_lists_unknown_states() {
         },
     ];
     assert_eq!(
-        count(&parse(&bifurcation_svg("omega", &extreme)), "circle"),
+        count(&parse(&bifurcation_svg("omega", &extreme, "")), "circle"),
         5
     );
-    let doc = parse(&bifurcation_svg("unknown_parameter", &cols));
+    let doc = parse(&bifurcation_svg("unknown_parameter", &cols, ""));
     assert_eq!(count(&doc, "circle"), 2);
-    assert_eq!(count_fill(&doc, "circle", &hex(OTHER)), 2);
+    assert_eq!(count_fill(&doc, "circle", &state_hex("unbounded")), 2);
     assert!(has_text(&doc, "unbounded"));
     assert!(has_text(&doc, "unknown_parameter"));
 }
@@ -313,7 +356,7 @@ fn impact_map_colours_each_cell_and_lists_each_state_with_its_count() {
     let legend = IMPACT_STATES;
     // 4 × 3 grid, row-major (rows are x'0 values); rows 0 and 2 have runs, row 1 alternates.
     let cells = [0, 0, 1, 1, 2, 3, 2, 3, 1, 1, 1, 1];
-    let doc = parse(&impact_map_svg(
+    let doc = parse(&imap(
         [-2.0, 2.0],
         [-2.0, 1.0],
         4,
@@ -351,7 +394,7 @@ fn impact_map_colours_each_cell_and_lists_each_state_with_its_count() {
 fn impact_map_of_attractors_and_degenerate_grids() {
     let legend = ["A1 period 1", "A2 period 3", "sink"];
     let cells = [0, 1, 2, 7, 0, 1];
-    let doc = parse(&impact_map_svg(
+    let doc = parse(&imap(
         [0.0, 1.0],
         [0.0, 1.0],
         3,
@@ -378,22 +421,14 @@ fn impact_map_of_attractors_and_degenerate_grids() {
         ([0.0, 1.0], [0.0, 1.0], 2, 2, &[0, 0, 0, 0, 1, 1, 1][..]), // more cells than nodes
         ([0.0, 1.0], [0.0, 1.0], usize::MAX, 2, &[0, 1][..]),
     ] {
-        let svg = impact_map_svg(x_range, v_range, nx, ny, cells, &IMPACT_STATES, "");
+        let svg = imap(x_range, v_range, nx, ny, cells, &IMPACT_STATES, "");
         let doc = parse(&svg);
         for state in IMPACT_STATES {
             assert!(texts(&doc).iter().any(|t| t.starts_with(state)));
         }
     }
     // An empty legend: every cell is "other".
-    let doc = parse(&impact_map_svg(
-        [0.0, 1.0],
-        [0.0, 1.0],
-        2,
-        1,
-        &[0, 1],
-        &[],
-        "t",
-    ));
+    let doc = parse(&imap([0.0, 1.0], [0.0, 1.0], 2, 1, &[0, 1], &[], "t"));
     assert!(has_text(&doc, "other (2)"));
 }
 
@@ -420,6 +455,8 @@ fn output_is_deterministic() {
         frequency: &tau,
         amplitude: &x,
         title: "t",
+        caption: "",
+        spectrum_scale: SpectrumScale::Linear,
     };
     assert_eq!(simulation_svg(&fig), simulation_svg(&fig));
     let cols = [BifurcationColumn {
@@ -428,8 +465,8 @@ fn output_is_deterministic() {
         x: &x,
     }];
     assert_eq!(
-        bifurcation_svg("omega", &cols),
-        bifurcation_svg("omega", &cols)
+        bifurcation_svg("omega", &cols, ""),
+        bifurcation_svg("omega", &cols, "")
     );
 }
 
@@ -456,6 +493,8 @@ fn write_samples_when_asked() {
         frequency: &frequency,
         amplitude: &amplitude,
         title: "Ω = 0.7, ζ = 0.02: periodic, single-sided",
+        caption: "",
+        spectrum_scale: SpectrumScale::Linear,
     };
     std::fs::write(format!("{dir}/simulation.svg"), simulation_svg(&fig)).unwrap();
     let xs: Vec<Vec<f64>> = (0..120)
@@ -477,7 +516,7 @@ fn write_samples_when_asked() {
         .collect();
     std::fs::write(
         format!("{dir}/bifurcation.svg"),
-        bifurcation_svg("omega", &cols),
+        bifurcation_svg("omega", &cols, ""),
     )
     .unwrap();
     let (nx, ny) = (60, 45);
@@ -489,7 +528,7 @@ fn write_samples_when_asked() {
         .collect();
     std::fs::write(
         format!("{dir}/impact.svg"),
-        impact_map_svg(
+        imap(
             [-2.0, 2.0],
             [-2.0, 1.0],
             nx,
@@ -500,4 +539,356 @@ fn write_samples_when_asked() {
         ),
     )
     .unwrap();
+}
+
+/// A `<text>` with where it starts, its size and anchor.
+struct Placed {
+    x: f64,
+    y: f64,
+    size: f64,
+    anchor: String,
+    rotated: bool,
+    text: String,
+}
+
+fn placed_texts(svg: &str) -> (f64, f64, Vec<Placed>) {
+    let doc = roxmltree::Document::parse(svg).unwrap();
+    let root = doc.root_element();
+    let w: f64 = root.attribute("width").unwrap().parse().unwrap();
+    let h: f64 = root.attribute("height").unwrap().parse().unwrap();
+    let texts = doc
+        .descendants()
+        .filter(|n| n.has_tag_name("text"))
+        .map(|n| Placed {
+            x: n.attribute("x").unwrap().parse().unwrap(),
+            y: n.attribute("y").unwrap().parse().unwrap(),
+            size: n.attribute("font-size").unwrap().parse().unwrap(),
+            anchor: n.attribute("text-anchor").unwrap_or("start").to_string(),
+            rotated: n.attribute("transform").is_some(),
+            text: n.text().unwrap_or("").to_string(),
+        })
+        .collect();
+    (w, h, texts)
+}
+
+/// Every figure the module draws, with sample data (long legend names included).
+fn every_figure() -> Vec<(&'static str, String)> {
+    let (tau, x, v) = trajectory(400);
+    let poincare = [[1.2, 0.56], [0.9, -0.3]];
+    let frequency: Vec<f64> = (0..64).map(|k| k as f64 / 8.0).collect();
+    let amplitude: Vec<f64> = frequency
+        .iter()
+        .map(|f| if *f == 0.0 { 5.0 } else { 0.1 / (1.0 + f) })
+        .collect();
+    let caption = "Ω = 0.7, ζ = 0.02, fm = 0.1, fah = 0.2, φ = 0, rectangular k: ε = 1.68, \
+                   a = 0.116, b = 0.414, θ₀ = 0, dopri5, rtol = 1e-9";
+    let simulation = simulation_svg(&SimulationFigure {
+        tau: &tau,
+        x: &x,
+        v: &v,
+        poincare: &poincare,
+        frequency: &frequency,
+        amplitude: &amplitude,
+        title: "period 2, single-sided",
+        caption,
+        spectrum_scale: SpectrumScale::Log,
+    });
+    let cols = [
+        BifurcationColumn {
+            value: 0.7,
+            impact: "single-sided",
+            x: &[1.0, 1.2],
+        },
+        BifurcationColumn {
+            value: 0.8,
+            impact: "unbounded",
+            x: &[],
+        },
+    ];
+    let bifurcation = bifurcation_svg("omega", &cols, caption);
+    let names: Vec<String> = (0..12)
+        .map(|k| format!("{k}: period {}, double-sided, a long name to wrap", k + 1))
+        .chain(["sink (leaves the box)".to_string()])
+        .collect();
+    let legend: Vec<&str> = names.iter().map(String::as_str).collect();
+    let cells: Vec<usize> = (0..13 * 4).map(|k| k % 13).collect();
+    let basins = impact_map_svg(&ImpactMapFigure {
+        x_range: [-2.0, 2.0],
+        v_range: [-2.0, 1.0],
+        nx: 13,
+        ny: 4,
+        cells: &cells,
+        legend: &legend,
+        heading: "attractor (id: motion, impact state) and its basin, cells",
+        title: "Attractors and basins (cell mapping)",
+        caption,
+    });
+    let mut states: Vec<&str> = IMPACT_STATES.to_vec();
+    states.push("unbounded");
+    let impact = impact_map_svg(&ImpactMapFigure {
+        x_range: [-2.0, 2.0],
+        v_range: [-2.0, 1.0],
+        nx: 5,
+        ny: 1,
+        cells: &[0, 1, 2, 3, 4],
+        legend: &states,
+        heading: "impact state",
+        title: "Impact states",
+        caption,
+    });
+    let theta: Vec<f64> = (0..100).map(|k| k as f64 / 100.0).collect();
+    let k: Vec<f64> = theta
+        .iter()
+        .map(|t| if *t < 0.68 { 1.1 } else { 0.6 })
+        .collect();
+    let mesh = mesh_stiffness_svg(&MeshStiffnessFigure {
+        theta: &theta,
+        stiffness: &k,
+        rectangular_fit: &k,
+        fourier_fit: &k,
+        double_zone_end: 0.68,
+        title: "Mesh stiffness",
+        caption,
+    });
+    vec![
+        ("simulation", simulation),
+        ("bifurcation", bifurcation),
+        ("basins", basins),
+        ("impact", impact),
+        ("mesh stiffness", mesh),
+    ]
+}
+
+#[test]
+fn every_text_is_at_least_7_pt_at_one_column_and_inside_the_canvas() {
+    for (name, svg) in every_figure() {
+        let (w, h, texts) = placed_texts(&svg);
+        assert_eq!(w, WIDTH as f64);
+        for t in &texts {
+            // 7 pt = 7/72 in; the canvas, w px, is printed 85 mm = 85/25.4 in wide.
+            let pt = t.size * (85.0 / 25.4) / w * 72.0;
+            assert!(pt >= 7.0, "{name}: {:?} is {pt:.2} pt", t.text);
+            assert!((printed_pt(t.size, w) - pt).abs() < 1e-9);
+            if t.rotated {
+                continue;
+            }
+            // An independent width estimate: 0.6 em a character.
+            let width = 0.6 * t.size * t.text.chars().count() as f64;
+            let (left, right) = match t.anchor.as_str() {
+                "middle" => (t.x - width / 2.0, t.x + width / 2.0),
+                "end" => (t.x - width, t.x),
+                _ => (t.x, t.x + width),
+            };
+            assert!(
+                left >= 0.0 && right <= w && t.y >= 0.0 && t.y + t.size <= h,
+                "{name}: {:?} spans x {left:.0}..{right:.0}, y {:.0} on {w}×{h}",
+                t.text,
+                t.y
+            );
+        }
+    }
+}
+
+#[test]
+fn legends_are_framed_inside_the_canvas_headed_and_hold_their_entries() {
+    for (name, svg) in every_figure() {
+        let doc = roxmltree::Document::parse(&svg).unwrap();
+        let (w, h, texts) = placed_texts(&svg);
+        let frames: Vec<_> = doc
+            .descendants()
+            .filter(|n| {
+                n.has_tag_name("rect") && n.attribute("stroke") == Some(&hex(LEGEND_FRAME)[..])
+            })
+            .collect();
+        assert_eq!(frames.len(), 1, "{name}: one legend frame");
+        let f = |a: &str| -> f64 { frames[0].attribute(a).unwrap().parse().unwrap() };
+        let (x, y, fw, fh) = (f("x"), f("y"), f("width"), f("height"));
+        assert!(
+            x >= 0.0 && y >= 0.0 && x + fw <= w && y + fh <= h,
+            "{name}: frame {x},{y} {fw}×{fh} on {w}×{h}"
+        );
+        // Every text that starts inside the frame ends inside it (0.6 em a character).
+        let inside: Vec<&Placed> = texts
+            .iter()
+            .filter(|t| t.x >= x && t.x <= x + fw && t.y >= y && t.y <= y + fh)
+            .collect();
+        assert!(inside.len() >= 2, "{name}: a heading and entries");
+        for t in &inside {
+            let right = t.x + 0.6 * t.size * t.text.chars().count() as f64;
+            assert!(
+                right <= x + fw && t.y + t.size <= y + fh,
+                "{name}: {:?} leaves the frame",
+                t.text
+            );
+        }
+    }
+}
+
+#[test]
+fn legend_headings_say_what_they_list() {
+    let figures = every_figure();
+    let heading = |name: &str| -> Vec<String> {
+        let (_, svg) = figures.iter().find(|(n, _)| *n == name).unwrap();
+        texts(&parse(svg))
+    };
+    assert!(heading("bifurcation").contains(&"impact state".to_string()));
+    assert!(heading("impact").contains(&"impact state".to_string()));
+    assert!(heading("basins")
+        .iter()
+        .any(|t| t.starts_with("attractor (id: motion, impact state)")));
+    assert!(heading("mesh stiffness").contains(&"curves and zones".to_string()));
+}
+
+#[test]
+fn every_impact_state_and_every_attractor_has_its_own_colour() {
+    // The five impact states (unbounded included): five different colours, from Okabe–Ito.
+    let mut states: Vec<&str> = IMPACT_STATES.to_vec();
+    states.push("unbounded");
+    let colours: Vec<RGBColor> = states.iter().map(|s| state_colour(s).unwrap()).collect();
+    let okabe_ito_or_black = |c: &RGBColor| OKABE_ITO.contains(c) || *c == RGBColor(0, 0, 0);
+    assert!(colours.iter().all(okabe_ito_or_black));
+    for (i, a) in colours.iter().enumerate() {
+        for b in &colours[i + 1..] {
+            assert_ne!(a, b);
+        }
+    }
+    // In the figure: one swatch of each colour in the legend.
+    let (_, svg) = every_figure()
+        .into_iter()
+        .find(|(n, _)| *n == "impact")
+        .unwrap();
+    let doc = parse(&svg);
+    for s in &states {
+        assert!(
+            count_fill(&doc, "rect", &state_hex(s)) >= 2,
+            "{s}: a cell and a swatch"
+        );
+    }
+    // 30 attractors and the sink: 31 different colours, the first seven Okabe–Ito's.
+    let names: Vec<String> = (0..30)
+        .map(|k| format!("attractor {k}"))
+        .chain(["sink".into()])
+        .collect();
+    let refs: Vec<&str> = names.iter().map(String::as_str).collect();
+    let colours = entry_colours(&refs);
+    assert_eq!(&colours[..7], &OKABE_ITO[..]);
+    let mut hexes: Vec<String> = colours.iter().map(|c| hex(*c)).collect();
+    hexes.sort();
+    hexes.dedup();
+    assert_eq!(hexes.len(), 31);
+    // …and no attractor takes an impact state's colour's place in the same legend twice.
+    let (_, svg) = every_figure()
+        .into_iter()
+        .find(|(n, _)| *n == "basins")
+        .unwrap();
+    let doc = parse(&svg);
+    let swatches: Vec<String> = doc
+        .iter()
+        .filter(|e| e.tag == "rect")
+        .filter_map(|e| e.fill.clone())
+        .collect();
+    for c in &colours[..13] {
+        assert!(swatches.contains(&hex(*c)), "{}", hex(*c));
+    }
+}
+
+#[test]
+fn the_spectrum_leaves_the_mean_out_and_can_be_logarithmic() {
+    // A mean of 5 at ω = 0 and lines of 0.1 at Ω and 0.001 at 2Ω.
+    let frequency: Vec<f64> = (0..33).map(|k| k as f64 / 8.0).collect();
+    let amplitude: Vec<f64> = frequency
+        .iter()
+        .map(|&f| {
+            if f == 0.0 {
+                5.0
+            } else if f == 1.0 {
+                0.1
+            } else if f == 2.0 {
+                0.001
+            } else {
+                0.0
+            }
+        })
+        .collect();
+    let x = [5.0; 16];
+    let figure = |scale, amplitude: &[f64]| {
+        simulation_svg(&SimulationFigure {
+            tau: &[0.0; 16],
+            x: &x,
+            v: &[0.0; 16],
+            poincare: &[],
+            frequency: &frequency,
+            amplitude,
+            title: "t",
+            caption: "",
+            spectrum_scale: scale,
+        })
+    };
+    let linear = parse(&figure(SpectrumScale::Linear, &amplitude));
+    // The mean is named in the caption, not plotted: without it the figure is the same.
+    assert!(
+        has_text(&linear, "(d) spectrum, mean 5"),
+        "{:?}",
+        texts(&linear)
+    );
+    let mut no_mean = amplitude.clone();
+    no_mean[0] = 0.0;
+    assert_eq!(
+        figure(SpectrumScale::Linear, &amplitude),
+        figure(SpectrumScale::Linear, &no_mean)
+    );
+    let log = parse(&figure(SpectrumScale::Log, &amplitude));
+    // log10 axis from 1e-7 to 1e-1: decade labels.
+    // (the peak 0.1 is the top; six decades below it, the floor)
+    for label in ["1e-2", "1e-4", "1e-6"] {
+        assert!(has_text(&log, label), "{label}: {:?}", texts(&log));
+    }
+    assert_ne!(
+        figure(SpectrumScale::Log, &amplitude),
+        figure(SpectrumScale::Linear, &amplitude)
+    );
+}
+
+#[test]
+fn mesh_stiffness_figure_shades_both_zones_and_draws_the_curve_and_both_fits() {
+    let (_, svg) = every_figure()
+        .into_iter()
+        .find(|(n, _)| *n == "mesh stiffness")
+        .unwrap();
+    let doc = parse(&svg);
+    let rdoc = roxmltree::Document::parse(&svg).unwrap();
+    for colour in ["#0072B2", "#D55E00", "#009E73"] {
+        let lines = rdoc
+            .descendants()
+            .filter(|n| n.has_tag_name("polyline") && n.attribute("stroke") == Some(colour))
+            .count();
+        assert_eq!(
+            lines, 1,
+            "one line of {colour}: the curve, the rectangular and Fourier fits"
+        );
+    }
+    for t in [
+        "k(θ)/k_m, tooth deformation",
+        "rectangular fit",
+        "Fourier fit",
+        "double-tooth zone",
+        "single-tooth zone",
+        "mesh phase θ",
+        "k / k_m",
+    ] {
+        assert!(has_text(&doc, t), "{t}: {:?}", texts(&doc));
+    }
+    // The zones split at ε − 1 = 0.68: the double zone's rect is 0.68 of the single's + it.
+    let zone = |fill: &str| -> Vec<f64> {
+        rdoc.descendants()
+            .filter(|n| n.has_tag_name("rect") && n.attribute("fill") == Some(fill))
+            .map(|n| n.attribute("width").unwrap().parse().unwrap())
+            .collect()
+    };
+    let (d, s) = (zone("#D6ECF9"), zone("#FBECC6"));
+    let (d, s) = (
+        d.iter().cloned().fold(0.0, f64::max),
+        s.iter().cloned().fold(0.0, f64::max),
+    );
+    assert!((d / (d + s) - 0.68).abs() < 0.01, "{d} {s}");
 }
