@@ -6,7 +6,12 @@
 // Loads the page, runs a small sweep, checks that points are drawn as NDJSON lines arrive,
 // cancels it, checks that the stream ended as cancelled and that the server stopped
 // computing (its work counter stops growing), runs a simulation, shows a field error, and
-// saves a screenshot. Exits non-zero on any failure.
+// saves a screenshot; then drives every other panel — the stiffness kinds (constant, Fourier,
+// gear geometry), the exact solver, cell mapping with its attractor table, the mesh-stiffness
+// panel and its figure, the API key (sent as a Bearer header, kept in sessionStorage) and the
+// link to the API docs — checking after every run that the page is no wider than its
+// viewport, and saves a screenshot of each (SHOT's name with the panel's appended).
+// Exits non-zero on any failure.
 "use strict";
 const { spawn } = require("child_process");
 const fs = require("fs");
@@ -133,9 +138,87 @@ async function main() {
   await waitFor(`Number(document.getElementById('impact-map').dataset.cellsDrawn || 0) > 0`, 60000, "the impact map");
   check(Number(await evaluate(`Number(document.getElementById('impact-map').dataset.cellsDrawn || 0)`)) === 48, "the impact map draws its 8 × 6 cells");
 
-  const s = await send("Page.captureScreenshot", { format: "png" });
-  fs.writeFileSync(shot, Buffer.from(s.result.data, "base64"));
-  check(fs.statSync(shot).size > 10000, `screenshot saved to ${shot}`);
+  const screenshot = async (file) => {
+    const s = await send("Page.captureScreenshot", { format: "png", captureBeyondViewport: true });
+    fs.writeFileSync(file, Buffer.from(s.result.data, "base64"));
+    check(fs.statSync(file).size > 10000, `screenshot saved to ${file}`);
+  };
+  const fitsViewport = async (after) => {
+    // The viewport's width is the layout viewport's, without the vertical scroll bar.
+    const [sw, vw] = await evaluate(`[document.documentElement.scrollWidth, document.documentElement.clientWidth]`);
+    check(sw === vw, `after ${after} the page's scroll width ${sw} equals the viewport width ${vw}`);
+  };
+  const panelShot = (name) => screenshot(shot.replace(/\.png$/, "") + "-" + name + ".png");
+  const runAndWait = async (button, what, ms) => {
+    await evaluate(`(document.getElementById('status').dataset.state = 'idle', true)`);
+    await click(button);
+    await waitFor(`['done', 'error'].includes(document.getElementById('status').dataset.state)`, ms, what);
+    const st = await state();
+    check(st === "done", `${what} succeeds (${st}: ${await evaluate("document.getElementById('status').textContent")})`);
+    await fitsViewport(what);
+  };
+  await fitsViewport("the direct impact map");
+  await screenshot(shot);
+
+  // The API key: kept in sessionStorage, sent as a Bearer header, never in the URL.
+  await setValue("api-key", "test-key-123");
+  await evaluate(`(() => { window.__seen = []; const f = window.fetch; window.fetch = (u, i) => { window.__seen.push([String(u), (i && i.headers && i.headers.Authorization) || ""]); return f(u, i); }; return true; })()`);
+  await runAndWait("run-simulation", "a simulation with an API key", 20000);
+  const seen = await evaluate(`window.__seen`);
+  check(seen.length > 0 && seen.every(([u, a]) => a === "Bearer test-key-123" && !u.includes("test-key")), `every request carries the key as a Bearer header (${JSON.stringify(seen)})`);
+  check((await evaluate(`sessionStorage.getItem('geardyn.api-key')`)) === "test-key-123", "the key is kept in sessionStorage");
+  await setValue("api-key", "");
+
+  // The link to the API docs leads to the bundled Swagger UI.
+  const docs = await evaluate(`(async () => { const a = document.getElementById('api-docs'); const r = await fetch(a.href); return [a.getAttribute('href'), r.status, (await r.text()).includes('swagger-ui')]; })()`);
+  check(docs[0] === "/docs/" && docs[1] === 200 && docs[2], `the API docs link works (${JSON.stringify(docs)})`);
+
+  // Every stiffness kind and the exact solver.
+  await setValue("stiffness-kind", "constant");
+  check(await evaluate(`document.getElementById('contact-ratio').closest('.row').hidden && !document.getElementById('stiff-k0').closest('.row').hidden`), "constant stiffness shows k0 only");
+  await runAndWait("run-simulation", "a simulation with constant stiffness", 20000);
+  await setValue("stiffness-kind", "fourier");
+  await runAndWait("run-simulation", "a simulation with Fourier stiffness", 20000);
+  await setValue("stiffness-kind", "gear_geometry");
+  await runAndWait("run-simulation", "a simulation with gear-geometry stiffness", 30000);
+  await setValue("stiffness-kind", "rectangular");
+  await setValue("method", "exact");
+  await runAndWait("run-simulation", "a simulation with the exact solver", 20000);
+  await setValue("method", "dopri5");
+  await panelShot("simulation");
+
+  // Cell mapping: the attractors as a table, one row each.
+  await setValue("map-method", "cell-mapping");
+  await setValue("nx", "20");
+  await setValue("ny", "15");
+  await setValue("transient", "100");
+  await setValue("record", "16");
+  await runAndWait("run-impact-map", "a cell-mapping impact map", 60000);
+  const rows = await evaluate(`document.querySelectorAll('#attractors tbody tr').length`);
+  check(rows > 0 && !(await evaluate(`document.getElementById('attractors-wrap').hidden`)), `the attractors are a table (${rows} rows)`);
+  await panelShot("cell-mapping");
+
+  // Mesh stiffness: the summary, the figure, and its fit pasted into the model.
+  await runAndWait("run-mesh-stiffness", "the mesh stiffness", 30000);
+  await waitFor(`document.getElementById('mesh-stiffness-img').complete && document.getElementById('mesh-stiffness-img').naturalWidth > 0`, 10000, "the mesh-stiffness figure");
+  const summary = await evaluate(`document.getElementById('mesh-stiffness-summary').textContent`);
+  check(/contact ratio/.test(summary) && !/\d\.\d{9,}/.test(summary), `the summary is formatted (${summary})`);
+  await click("use-rectangular-fit");
+  check((await evaluate(`document.getElementById('stiffness-kind').value`)) === "rectangular", "the rectangular fit is in the model");
+  await panelShot("mesh-stiffness");
+
+  // A sweep of another parameter, downwards, to the end; and the SVG figure to download.
+  await setValue("parameter", "zeta");
+  await setValue("start", "0.01");
+  await setValue("stop", "0.1");
+  await setValue("points", "6");
+  await setValue("direction", "down");
+  await setValue("transient", "50");
+  await setValue("record", "16");
+  await runAndWait("run-sweep", "a ζ sweep", 60000);
+  await runAndWait("sweep-svg", "the sweep's SVG figure", 60000);
+  check(/^blob:/.test(await evaluate(`document.getElementById('svg-link').href`)) && (await evaluate(`document.getElementById('svg-link').download`)).endsWith(".svg"), "the figure can be downloaded as SVG");
+  await panelShot("sweep");
   ws.close();
 }
 
