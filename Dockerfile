@@ -1,12 +1,29 @@
 # syntax=docker/dockerfile:1
 # geardyn: multi-stage build (Rust builder → Debian slim runtime, non-root).
+#
+#   docker build -t geardyn .
+#   docker run --rm -p 8080:8080 geardyn
+#
+# Dependencies are built in a layer of their own (from Cargo.toml and Cargo.lock with stub
+# sources), so a change to the sources rebuilds only geardyn itself.
 
 FROM rust:1.95-slim-bookworm AS builder
 WORKDIR /src
-# The whole crate (sources, benches and tests named by Cargo.toml, files the code embeds);
-# .dockerignore keeps target/ and .git out.
+# 1. Dependencies only. Every target Cargo.toml names gets an empty stand-in.
+COPY Cargo.toml Cargo.lock ./
+RUN mkdir -p src/bin benches \
+    && echo 'fn main() {}' > src/main.rs \
+    && echo 'fn main() {}' > src/bin/gen-openapi.rs \
+    && touch src/lib.rs \
+    && for bench in core cell_mapping http exact; do echo 'fn main() {}' > "benches/$bench.rs"; done \
+    && cargo build --release --locked --bin geardyn \
+    && rm -rf src benches
+# 2. The crate (sources, benches and tests named by Cargo.toml, files the code embeds);
+# .dockerignore keeps target/ and .git out. The touch makes cargo rebuild geardyn over the
+# stand-ins whatever the copied files' times.
 COPY . .
-RUN cargo build --release --locked --bin geardyn \
+RUN touch src/lib.rs src/main.rs \
+    && cargo build --release --locked --bin geardyn \
     && cp target/release/geardyn /usr/local/bin/geardyn
 
 FROM debian:bookworm-slim AS runtime
