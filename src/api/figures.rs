@@ -152,7 +152,7 @@ pub fn impact_map(r: &ImpactMapResult, spec: &ImpactMapSpec) -> String {
             ny,
             cells: &cells,
             legend: &legend,
-            heading: "attractor (id: motion, impact state) and its basin, cells",
+            heading: "attractor (id: motion, impact state), cells",
             title: "Attractors and basins (cell mapping)",
             caption: &caption,
         });

@@ -193,13 +193,17 @@ fn series_colour(index: usize) -> RGBColor {
     RGBColor(shade(r), shade(g), shade(b))
 }
 
-/// Colour of a legend entry: its impact-state colour, else a palette colour by position
-/// among the entries that are not impact states.
+/// Colour of a legend entry: its impact-state colour, grey for the sink, else a palette
+/// colour by position among the other entries (the attractors).
 fn entry_colours(names: &[&str]) -> Vec<RGBColor> {
     let mut next = 0;
     names
         .iter()
         .map(|name| {
+            // The sink (cells whose images leave the box) is no attractor: grey.
+            if name.starts_with("sink") {
+                return OTHER;
+            }
             state_colour(name).unwrap_or_else(|| {
                 next += 1;
                 series_colour(next - 1)

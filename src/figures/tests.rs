@@ -619,7 +619,7 @@ fn every_figure() -> Vec<(&'static str, String)> {
         ny: 4,
         cells: &cells,
         legend: &legend,
-        heading: "attractor (id: motion, impact state) and its basin, cells",
+        heading: "attractor (id: motion, impact state), cells",
         title: "Attractors and basins (cell mapping)",
         caption,
     });
@@ -776,7 +776,6 @@ fn every_impact_state_and_every_attractor_has_its_own_colour() {
     hexes.sort();
     hexes.dedup();
     assert_eq!(hexes.len(), 31);
-    // …and no attractor takes an impact state's colour's place in the same legend twice.
     let (_, svg) = every_figure()
         .into_iter()
         .find(|(n, _)| *n == "basins")
@@ -787,9 +786,12 @@ fn every_impact_state_and_every_attractor_has_its_own_colour() {
         .filter(|e| e.tag == "rect")
         .filter_map(|e| e.fill.clone())
         .collect();
-    for c in &colours[..13] {
+    // Its 12 attractors take the first 12 colours; the sink is grey.
+    for c in &colours[..12] {
         assert!(swatches.contains(&hex(*c)), "{}", hex(*c));
     }
+    assert_eq!(colours[30], OTHER, "the sink");
+    assert!(swatches.contains(&hex(OTHER)));
 }
 
 #[test]
