@@ -130,7 +130,10 @@ async fn impact_map_figure_and_cell_mapping_over_http() {
     let svg = post_svg(&client, format!("{base}/v1/impact-maps"), body).await;
     let doc = roxmltree::Document::parse(&svg).expect("well-formed SVG");
     assert!(doc.descendants().any(|n| n.has_tag_name("rect")));
-    assert!(svg.contains("attractor 0"), "legend of attractors");
+    assert!(
+        svg.contains("attractor (id: motion, impact state)") && svg.contains(">\n0: "),
+        "legend of attractors"
+    );
     // A whole-run window needs the direct method.
     let r = client
         .post(format!("{base}/v1/impact-maps"))
@@ -224,4 +227,131 @@ async fn mesh_stiffness_from_geometry_and_its_errors() {
             .any(|e| e["field"] == "z1"),
         "{p}"
     );
+}
+
+#[tokio::test]
+async fn the_api_docs_page_is_served_from_the_binary_and_reads_our_openapi() {
+    let (base, client) = start().await;
+    let r = client.get(format!("{base}/docs/")).send().await.unwrap();
+    assert_eq!(r.status(), 200);
+    assert!(r.headers()["content-type"]
+        .to_str()
+        .unwrap()
+        .starts_with("text/html"));
+    let page = r.text().await.unwrap();
+    assert!(page.contains("swagger-ui"), "{page}");
+    // Every asset the page names is relative and served here.
+    let doc = page.clone();
+    let assets: Vec<&str> = doc
+        .split(['"', '\''])
+        .filter(|s| s.ends_with(".js") || s.ends_with(".css") || s.ends_with(".png"))
+        .collect();
+    assert!(assets.len() >= 3, "{assets:?}");
+    for asset in assets {
+        assert!(!asset.contains("://"), "external asset {asset}");
+        let r = client
+            .get(format!("{base}/docs/{}", asset.trim_start_matches("./")))
+            .send()
+            .await
+            .unwrap();
+        assert_eq!(r.status(), 200, "{asset}");
+    }
+    // The initializer points Swagger UI at this service's document.
+    let init = client
+        .get(format!("{base}/docs/swagger-initializer.js"))
+        .send()
+        .await
+        .unwrap()
+        .text()
+        .await
+        .unwrap();
+    assert!(init.contains("\"/openapi.json\""), "{init}");
+    // /docs redirects to /docs/; an unknown file is a problem document.
+    let r = reqwest::Client::builder()
+        .redirect(reqwest::redirect::Policy::none())
+        .build()
+        .unwrap()
+        .get(format!("{base}/docs"))
+        .send()
+        .await
+        .unwrap();
+    assert_eq!(r.status(), 308);
+    assert_eq!(r.headers()["location"], "/docs/");
+    let r = client
+        .get(format!("{base}/docs/nothing-here.js"))
+        .send()
+        .await
+        .unwrap();
+    assert_eq!(r.status(), 404);
+    assert_eq!(r.headers()["content-type"], "application/problem+json");
+}
+
+#[tokio::test]
+async fn mesh_stiffness_figure_and_the_log_spectrum_over_http() {
+    let (base, client) = start().await;
+    let svg = post_svg(
+        &client,
+        format!("{base}/v1/mesh-stiffness"),
+        json!({"z1": 34, "z2": 34}),
+    )
+    .await;
+    let doc = roxmltree::Document::parse(&svg).expect("well-formed SVG");
+    let texts: Vec<&str> = doc
+        .descendants()
+        .filter(|n| n.has_tag_name("text"))
+        .filter_map(|n| n.text())
+        .map(str::trim)
+        .collect();
+    for t in [
+        "rectangular fit",
+        "Fourier fit",
+        "double-tooth zone",
+        "single-tooth zone",
+    ] {
+        assert!(texts.contains(&t), "{t}: {texts:?}");
+    }
+    // The caption names the pair.
+    assert!(
+        texts.iter().any(|t| t.contains("z1/z2 = 34/34")),
+        "{texts:?}"
+    );
+    // The contact ratio in the title is the JSON answer's.
+    let report: Value = client
+        .post(format!("{base}/v1/mesh-stiffness"))
+        .json(&json!({"z1": 34, "z2": 34}))
+        .send()
+        .await
+        .unwrap()
+        .json()
+        .await
+        .unwrap();
+    let eps = report["contact_ratio"].as_f64().unwrap();
+    assert!(
+        texts.iter().any(|t| t.contains(&format!("ε = {eps:.3}"))),
+        "{texts:?}"
+    );
+
+    // The spectrum panel on a log axis: decade labels (1e-N) instead of plain numbers.
+    let body = json!({"transient_periods": 100, "record_periods": 32, "max_period": 8});
+    let log = post_svg(
+        &client,
+        format!("{base}/v1/simulations?spectrum=log"),
+        body.clone(),
+    )
+    .await;
+    let linear = post_svg(&client, format!("{base}/v1/simulations"), body.clone()).await;
+    let decades = |svg: &str| svg.matches("1e-").count();
+    // (the caption's "rtol = 1e-9" is in both)
+    assert!(decades(&log) >= decades(&linear) + 2, "log axis labels");
+    // A wrong value is a 422 naming the parameter.
+    let r = client
+        .post(format!("{base}/v1/simulations?spectrum=loud"))
+        .header("accept", "image/svg+xml")
+        .json(&body)
+        .send()
+        .await
+        .unwrap();
+    assert_eq!(r.status(), 422);
+    let p: Value = r.json().await.unwrap();
+    assert_eq!(p["errors"][0]["field"], "spectrum");
 }

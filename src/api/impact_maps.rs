@@ -90,7 +90,7 @@ async fn create_impact_map(
                     true,
                     |_| ControlFlow::Continue(()),
                 )?;
-                Ok(figures::impact_map(&r, spec.x_range, spec.v_range))
+                Ok(figures::impact_map(&r, &spec))
             })
             .await
         }

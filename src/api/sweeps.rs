@@ -89,7 +89,7 @@ async fn create_sweep(
                 thinner.add(p);
                 ControlFlow::Continue(())
             })?;
-            Ok(figures::sweep(spec.parameter, &thinner.into_points()))
+            Ok(figures::sweep(&spec, &thinner.into_points()))
         })
         .await;
     }

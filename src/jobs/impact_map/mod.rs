@@ -9,8 +9,8 @@ mod spec;
 use std::ops::ControlFlow;
 
 pub use spec::{
-    grid_nodes, Attractor, ImpactCounts, ImpactMapMethod, ImpactMapResult, ImpactMapRow,
-    ImpactMapSpec, ImpactMapStats, ImpactWindow,
+    evenly_spaced, grid_nodes, Attractor, ImpactCounts, ImpactMapMethod, ImpactMapResult,
+    ImpactMapRow, ImpactMapSpec, ImpactMapStats, ImpactWindow,
 };
 
 use super::{Cancel, JobError, Limits, WorkCounters};
