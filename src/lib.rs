@@ -11,6 +11,7 @@
 
 pub mod analysis;
 pub mod api;
+pub mod continuation;
 pub mod figures;
 pub mod jobs;
 pub mod model;

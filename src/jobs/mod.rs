@@ -3,11 +3,13 @@
 //! depend on the number of threads. Knows nothing of HTTP.
 
 pub mod cell_mapping;
+pub mod continuation;
 pub mod impact_map;
 mod parallel;
 pub mod simulation;
 pub mod sweep;
 
+pub use continuation::{continuation, ContinuationSpec, ContinuationSummary, CurveSpec};
 pub use impact_map::{
     impact_map, Attractor, ImpactCounts, ImpactMapMethod, ImpactMapResult, ImpactMapRow,
     ImpactMapSpec, ImpactMapStats, ImpactWindow,
