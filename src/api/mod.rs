@@ -2,10 +2,11 @@
 //! content negotiation and the OpenAPI document. No physics here: handlers validate,
 //! admit, and hand the work to `jobs` on the compute pool.
 //!
-//! One router per area (`simulations`, `sweeps`, `impact_maps`, `mesh_stiffness`, `health`,
+//! One router per area (`simulations`, `sweeps`, `continuations`, `impact_maps`, `mesh_stiffness`, `health`,
 //! `dashboard`); each registers
 //! its handlers with utoipa-axum so that the OpenAPI document comes from the same code.
 
+mod continuations;
 mod dashboard;
 mod error;
 mod figures;
@@ -20,6 +21,7 @@ mod simulations;
 mod state;
 mod sweeps;
 
+pub use continuations::ContinuationLine;
 pub use error::{ApiError, Problem, StreamError, PROBLEM_JSON};
 pub use health::{Health, ServiceStatus, WorkTotals};
 pub use impact_maps::ImpactMapLine;
@@ -52,6 +54,7 @@ impact maps. Errors are `application/problem+json` (RFC 9457)."
     tags(
         (name = "simulations", description = "One trajectory"),
         (name = "sweeps", description = "Bifurcation sweeps, streamed as NDJSON"),
+        (name = "continuations", description = "Numerical continuation of periodic orbits and their bifurcations, streamed as NDJSON"),
         (name = "impact-maps", description = "Impact states over a grid of initial states"),
         (name = "mesh-stiffness", description = "Mesh stiffness from gear geometry"),
         (name = "service", description = "Health and this document")
@@ -64,6 +67,7 @@ fn api_router() -> OpenApiRouter<AppState> {
     OpenApiRouter::with_openapi(ApiDoc::openapi())
         .merge(simulations::router())
         .merge(sweeps::router())
+        .merge(continuations::router())
         .merge(impact_maps::router())
         .merge(mesh_stiffness::router())
         .merge(health::router())

@@ -239,3 +239,4 @@ where
     }
     Ok(())
 }
+pub mod continuation;
