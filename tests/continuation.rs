@@ -575,3 +575,75 @@ fn bad_requests_name_their_fields() {
     );
     assert!(base.validate(&limits).is_ok());
 }
+
+/// Over HTTP: the stream's lines as the issue specifies them, the figure, and a 422 naming
+/// the field (on a loopback server of this process).
+#[tokio::test]
+async fn the_endpoint_streams_lines_draws_and_rejects_bad_fields() {
+    let state = geardyn::AppState::new(geardyn::Config {
+        threads: 2,
+        ..geardyn::Config::default()
+    })
+    .expect("pool");
+    let listener = tokio::net::TcpListener::bind("127.0.0.1:0").await.unwrap();
+    let addr = listener.local_addr().unwrap();
+    let app = geardyn::app(state);
+    tokio::spawn(async move { axum::serve(listener, app).await.unwrap() });
+    let url = format!("http://{addr}/v1/continuations");
+    let client = reqwest::Client::new();
+    let body = serde_json::json!({"start": 1.75, "stop": 1.70});
+    let r = client.post(&url).json(&body).send().await.unwrap();
+    assert_eq!(r.status(), 200);
+    assert_eq!(r.headers()["content-type"], "application/x-ndjson");
+    let text = r.text().await.unwrap();
+    let lines: Vec<serde_json::Value> = text
+        .lines()
+        .map(|l| serde_json::from_str(l).unwrap())
+        .collect();
+    let pd = lines
+        .iter()
+        .find(|l| l["type"] == "bifurcation")
+        .expect("a bifurcation line");
+    assert_eq!(pd["kind"], "period-doubling");
+    assert!((pd["value"].as_f64().unwrap() - PAPER_PD).abs() < 1e-8);
+    let point = lines.iter().find(|l| l["type"] == "point").unwrap();
+    for key in [
+        "branch",
+        "index",
+        "value",
+        "period",
+        "poincare",
+        "stable",
+        "floquet_multipliers",
+        "x_min",
+        "x_max",
+        "impact",
+    ] {
+        assert!(point.get(key).is_some(), "{key} in {point}");
+    }
+    assert!(lines.iter().any(|l| l["type"] == "branch-end"));
+    assert_eq!(lines.last().unwrap()["type"], "done");
+    let svg = client
+        .post(&url)
+        .header("accept", "image/svg+xml")
+        .json(&body)
+        .send()
+        .await
+        .unwrap();
+    assert_eq!(svg.headers()["content-type"], "image/svg+xml");
+    let svg = svg.text().await.unwrap();
+    let doc = roxmltree::Document::parse(&svg).expect("well-formed SVG");
+    assert!(doc
+        .descendants()
+        .any(|n| n.has_tag_name("text") && n.text().is_some_and(|t| t.trim() == "PD")));
+    let bad = client
+        .post(&url)
+        .json(&serde_json::json!({"min_step": 0.1, "step": 0.01}))
+        .send()
+        .await
+        .unwrap();
+    assert_eq!(bad.status(), 422);
+    assert_eq!(bad.headers()["content-type"], "application/problem+json");
+    let problem: serde_json::Value = bad.json().await.unwrap();
+    assert_eq!(problem["errors"][0]["field"], "step");
+}
