@@ -568,3 +568,4 @@ fn axes(
     mesh.draw()?;
     Ok(())
 }
+pub mod continuation;

@@ -2,12 +2,14 @@
 //! points on a rayon pool the caller owns; results are emitted in index order and do not
 //! depend on the number of threads. Knows nothing of HTTP.
 
+pub mod continuation;
 pub mod impact_map;
 mod run_settings;
 pub mod scheduler;
 pub mod simulation;
 pub mod sweep;
 
+pub use continuation::{continuation, ContinuationSpec, ContinuationSummary, CurveSpec};
 pub use impact_map::{
     impact_map, Attractor, ImpactCounts, ImpactMapMethod, ImpactMapResult, ImpactMapRow,
     ImpactMapSpec, ImpactMapStats, ImpactWindow,
