@@ -185,6 +185,7 @@ fn reference_run(case: &ReferenceCase, rtol: f64) -> geardyn::jobs::Trajectory {
         max_period: 8,
         period_tolerance: 1e-6,
         solver: settings(rtol),
+        ..RunSettings::default()
     };
     run_trajectory(
         &model.equation(),

@@ -6,6 +6,7 @@
 //! `dashboard`); each registers
 //! its handlers with utoipa-axum so that the OpenAPI document comes from the same code.
 
+mod attractors;
 mod dashboard;
 mod error;
 mod figures;
@@ -15,6 +16,7 @@ mod json;
 mod mesh_stiffness;
 pub mod ndjson;
 pub mod negotiate;
+mod parameter_maps;
 mod principal;
 mod simulations;
 mod state;
@@ -24,9 +26,10 @@ pub use error::{ApiError, Problem, StreamError, PROBLEM_JSON};
 pub use health::{Health, ServiceStatus, WorkTotals};
 pub use impact_maps::ImpactMapLine;
 pub use json::{parse as parse_json, ApiJson};
+pub use parameter_maps::ParameterMapLine;
 pub use principal::Principal;
 pub use state::{AppState, Config};
-pub use sweeps::SweepLine;
+pub use sweeps::{AttractorSweepLine, SweepLine};
 
 use axum::extract::{DefaultBodyLimit, Request, State};
 use axum::http::{header, StatusCode};
@@ -53,6 +56,8 @@ impact maps. Errors are `application/problem+json` (RFC 9457)."
         (name = "simulations", description = "One trajectory"),
         (name = "sweeps", description = "Bifurcation sweeps, streamed as NDJSON"),
         (name = "impact-maps", description = "Impact states over a grid of initial states"),
+        (name = "attractors", description = "Every attractor from many initial states, with basin fractions"),
+        (name = "parameter-maps", description = "Motion over a grid of two parameters"),
         (name = "mesh-stiffness", description = "Mesh stiffness from gear geometry"),
         (name = "service", description = "Health and this document")
     )
@@ -65,6 +70,8 @@ fn api_router() -> OpenApiRouter<AppState> {
         .merge(simulations::router())
         .merge(sweeps::router())
         .merge(impact_maps::router())
+        .merge(attractors::router())
+        .merge(parameter_maps::router())
         .merge(mesh_stiffness::router())
         .merge(health::router())
         .merge(dashboard::router())

@@ -16,7 +16,9 @@ use super::json::ApiJson;
 use super::ndjson;
 use super::negotiate::{negotiate, Format};
 use super::state::{AppState, CancelOnDrop};
-use crate::jobs::{self, JobError, SweepPoint, SweepSpec, SweepSummary};
+use crate::jobs::{
+    self, AttractorSweepPoint, AttractorSweepSummary, JobError, SweepPoint, SweepSpec, SweepSummary,
+};
 
 pub fn router() -> OpenApiRouter<AppState> {
     OpenApiRouter::new().routes(routes!(create_sweep))
@@ -35,6 +37,19 @@ pub enum SweepLine {
     Error(StreamError),
 }
 
+/// One line of a sweep with `attractors` (NDJSON).
+#[derive(Serialize, ToSchema)]
+#[serde(tag = "type", rename_all = "snake_case")]
+#[allow(dead_code)]
+pub enum AttractorSweepLine {
+    /// The attractors at one parameter value, with persistent ids, born and lost.
+    Attractors(AttractorSweepPoint),
+    /// The last line of a sweep that completed.
+    Done(AttractorSweepSummary),
+    /// The last line of a sweep that failed midway.
+    Error(StreamError),
+}
+
 /// Run a bifurcation sweep of one parameter.
 ///
 /// Streams `application/x-ndjson`: one `point` line per parameter value in index order, each
@@ -42,7 +57,10 @@ pub enum SweepLine {
 /// fails midway ends with an `error` line instead. Points are computed in parallel (or in
 /// sequence with `continuation: true`); the numbers do not depend on the thread count.
 /// Invalid requests are answered before streaming starts, with a problem document.
-/// Disconnecting stops the computation.
+/// Disconnecting stops the computation. With `attractors`, each value's line is an
+/// `attractors` line instead (every attractor with a persistent id and its basin fraction,
+/// plus the ids born and lost), and the SVG shows stacked basin fractions and the
+/// bifurcation diagram coloured by attractor id.
 #[utoipa::path(
     post,
     path = "/v1/sweeps",
@@ -52,6 +70,7 @@ pub enum SweepLine {
         (status = 200, description = "The sweep, one JSON object per line; with `Accept: image/svg+xml` the bifurcation diagram (Poincaré x against the parameter, coloured by impact state) once every point is computed.",
             content(
                 (SweepLine = "application/x-ndjson"),
+                (AttractorSweepLine = "application/x-ndjson"),
                 (String = "image/svg+xml"),
             )),
         (status = 400, description = "The body is not valid JSON.", body = Problem, content_type = "application/problem+json"),
@@ -70,6 +89,9 @@ async fn create_sweep(
     spec.validate(&state.config().limits)?;
     let format = negotiate(&headers, &[Format::Ndjson, Format::Svg]);
     let job = state.admit()?;
+    if let Some(options) = spec.attractors.clone() {
+        return attractor_sweep(job, spec, options, format).await;
+    }
     if format == Format::Svg {
         let _cancel_on_drop = CancelOnDrop(job.cancel().clone());
         let svg = job
@@ -90,6 +112,56 @@ async fn create_sweep(
         let result = jobs::sweep(&spec, ctx.limits, ctx.pool, ctx.cancel, ctx.counters, |p| {
             lines.send("point", &p)
         });
+        finish(&lines, result, "done");
+    }));
+    Ok(body.into_response())
+}
+
+/// A sweep with attractors: NDJSON `attractors` lines, or the figure.
+async fn attractor_sweep(
+    job: super::state::Job,
+    spec: SweepSpec,
+    options: jobs::AttractorOptions,
+    format: Format,
+) -> Result<Response, ApiError> {
+    if format == Format::Svg {
+        let _cancel_on_drop = CancelOnDrop(job.cancel().clone());
+        let svg = job
+            .run(move |ctx| {
+                let mut points = Vec::new();
+                jobs::attractor_sweep(
+                    &spec,
+                    &options,
+                    ctx.limits,
+                    ctx.pool,
+                    ctx.cancel,
+                    ctx.counters,
+                    |p| {
+                        points.push(p);
+                        ControlFlow::Continue(())
+                    },
+                )
+                .map(|_| {
+                    super::attractors::sweep_figure(
+                        &figures::parameter_name(spec.parameter),
+                        &points,
+                    )
+                })
+            })
+            .await??;
+        return Ok(figures::svg_response(svg));
+    }
+    let (lines, body) = ndjson::channel(job.cancel());
+    drop(job.spawn(move |ctx| {
+        let result = jobs::attractor_sweep(
+            &spec,
+            &options,
+            ctx.limits,
+            ctx.pool,
+            ctx.cancel,
+            ctx.counters,
+            |p| lines.send("attractors", &p),
+        );
         finish(&lines, result, "done");
     }));
     Ok(body.into_response())

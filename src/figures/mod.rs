@@ -24,8 +24,10 @@
 //!   point twice (marked on the phase portrait and on the Poincaré map), `bifurcation_svg` once;
 //! - legend entries are `<text>` elements that start with the entry's name.
 
+pub mod attractors;
 mod bifurcation;
 mod impact_map;
+pub mod parameter_map;
 mod simulation;
 #[cfg(test)]
 mod tests;

@@ -2,17 +2,27 @@
 //! points on a rayon pool the caller owns; results are emitted in index order and do not
 //! depend on the number of threads. Knows nothing of HTTP.
 
+pub mod attractors;
 pub mod impact_map;
 mod parallel;
+pub mod parameter_map;
 mod run_settings;
 pub mod simulation;
 pub mod sweep;
 
+pub use attractors::{
+    attractor_sweep, attractors, AttractorMethod, AttractorOptions, AttractorSpec,
+    AttractorSweepPoint, AttractorSweepSummary, AttractorsResult, FoundAttractor,
+};
 pub use impact_map::{
     impact_map, Attractor, ImpactCounts, ImpactMapMethod, ImpactMapResult, ImpactMapRow,
     ImpactMapSpec, ImpactMapStats, ImpactWindow,
 };
 pub use parallel::{for_each_ordered, run_task};
+pub use parameter_map::{
+    parameter_map, MapAxis, MapFigure, ParameterMapResult, ParameterMapRow, ParameterMapSpec,
+    ParameterMapSummary,
+};
 pub use run_settings::RunSettings;
 pub use simulation::{
     run_trajectory, simulate, SimulationResult, SimulationSpec, SimulationStats, Trajectory,

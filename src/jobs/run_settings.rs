@@ -7,10 +7,16 @@ use super::{JobError, Limits};
 use crate::model::{GearPair, Problems};
 use crate::solve::{SolverMethod, SolverSettings};
 
+/// Default of `max_transient_periods`: ten times the default transient.
+pub const DEFAULT_MAX_TRANSIENT_PERIODS: u64 = 3000;
+
 /// The run settings shared by simulations, sweeps, impact maps and every later kind.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct RunSettings {
     pub transient_periods: u64,
+    /// Longest transient a run is extended to while its Poincaré points converge
+    /// geometrically to a cycle not yet verified (below `transient_periods`: no extension).
+    pub max_transient_periods: u64,
     pub record_periods: u64,
     pub max_period: u32,
     pub period_tolerance: f64,
@@ -21,6 +27,7 @@ impl Default for RunSettings {
     fn default() -> Self {
         RunSettings {
             transient_periods: 300,
+            max_transient_periods: DEFAULT_MAX_TRANSIENT_PERIODS,
             record_periods: 64,
             max_period: 32,
             period_tolerance: 1e-6,
@@ -69,17 +76,31 @@ impl RunSettings {
         }
     }
 
-    /// Periods in one trajectory.
+    /// Periods in one trajectory (as requested, before any extension).
     pub fn periods(&self) -> u64 {
         self.transient_periods.saturating_add(self.record_periods)
     }
 
+    /// The longest transient a run may be extended to.
+    pub fn transient_cap(&self) -> u64 {
+        self.max_transient_periods.max(self.transient_periods)
+    }
+
+    /// The request's work limits count the requested periods; an extension is bounded per
+    /// trajectory by `max_transient_periods + record_periods ≤ max_periods`.
     pub fn check_limits(&self, limits: &Limits) -> Result<(), JobError> {
         limits.check(
             "transient_periods",
             self.periods(),
             limits.max_periods_per_trajectory,
             "transient_periods + record_periods",
+        )?;
+        limits.check(
+            "max_transient_periods",
+            self.max_transient_periods
+                .saturating_add(self.record_periods),
+            limits.max_periods_per_trajectory,
+            "max_transient_periods + record_periods",
         )
     }
 }
@@ -88,8 +109,27 @@ impl RunSettings {
 /// Each own field is written `pub name: Type = default,` with its doc comment; the macro
 /// derives serde (defaults filled in, unknown fields rejected) and the OpenAPI schema, and
 /// writes `Default` and `run_settings()`.
+///
+/// A request kind whose default solver differs starts with
+/// `solver_default = expr, "its documentation";` before the struct.
 macro_rules! request_spec {
     (
+        $(#[$meta:meta])*
+        pub struct $name:ident {
+            $( $(#[$fmeta:meta])* pub $field:ident : $ty:ty = $default:expr, )*
+        }
+    ) => {
+        $crate::jobs::run_settings::request_spec! {
+            solver_default = $crate::jobs::RunSettings::default().solver,
+                "The integrator. Default dopri5 at rtol = atol = 1e-9.";
+            $(#[$meta])*
+            pub struct $name {
+                $( $(#[$fmeta])* pub $field : $ty = $default, )*
+            }
+        }
+    };
+    (
+        solver_default = $solver_default:expr, $solver_doc:literal;
         $(#[$meta:meta])*
         pub struct $name:ident {
             $( $(#[$fmeta:meta])* pub $field:ident : $ty:ty = $default:expr, )*
@@ -103,6 +143,13 @@ macro_rules! request_spec {
             /// Mesh periods integrated and discarded before the recorded window (of every
             /// trajectory of the request). Default 300.
             pub transient_periods: u64,
+            /// Longest transient (mesh periods) a run is extended to when its Poincaré points
+            /// are converging geometrically to a cycle that is not yet verified to
+            /// period_tolerance: the run continues until the cycle is verified instead of
+            /// being labelled aperiodic. Values at or below transient_periods mean no
+            /// extension. Default 3000; max_transient_periods + record_periods is bounded by
+            /// the service's limit on periods per trajectory (`--max-periods`).
+            pub max_transient_periods: u64,
             /// Mesh periods recorded and analysed after the transient (one Poincaré point
             /// each). Default 64; ≥ 1.
             pub record_periods: u64,
@@ -112,7 +159,7 @@ macro_rules! request_spec {
             /// Distance in (x, v) within which a Poincaré point must return for a period to
             /// count. Default 1e-6.
             pub period_tolerance: f64,
-            /// The integrator. Default dopri5 at rtol = atol = 1e-9.
+            #[doc = $solver_doc]
             pub solver: $crate::solve::SolverSettings,
         }
 
@@ -122,10 +169,11 @@ macro_rules! request_spec {
                 $name {
                     $( $field: $default, )*
                     transient_periods: rs.transient_periods,
+                    max_transient_periods: rs.max_transient_periods,
                     record_periods: rs.record_periods,
                     max_period: rs.max_period,
                     period_tolerance: rs.period_tolerance,
-                    solver: rs.solver,
+                    solver: $solver_default,
                 }
             }
         }
@@ -135,6 +183,7 @@ macro_rules! request_spec {
             pub fn run_settings(&self) -> $crate::jobs::RunSettings {
                 $crate::jobs::RunSettings {
                     transient_periods: self.transient_periods,
+                    max_transient_periods: self.max_transient_periods,
                     record_periods: self.record_periods,
                     max_period: self.max_period,
                     period_tolerance: self.period_tolerance,

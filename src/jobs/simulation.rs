@@ -9,8 +9,8 @@ use super::run_settings::request_spec;
 use super::RunSettings;
 use super::{Cancel, JobError, Limits, WorkCounters};
 use crate::analysis::{
-    amplitude_spectrum, detect_period, monodromy, Complex, ImpactState, Motion, Recorder,
-    RecorderConfig, Spectrum, TimeSeries,
+    amplitude_spectrum, detect_convergence, detect_period, monodromy, Complex, ImpactState, Motion,
+    Recorder, RecorderConfig, Spectrum, TimeSeries,
 };
 use crate::model::{GearEquation, GearPair, Problems};
 use crate::solve::{integrate, RunLimits, SolverStats, StopReason};
@@ -42,7 +42,17 @@ pub struct Trajectory {
     pub lyapunov_exponent: Option<f64>,
     /// State at the end of the run (a Poincaré instant), for continuation.
     pub final_state: [f64; 2],
+    /// Mesh periods integrated before the recorded window: `transient_periods`, or more
+    /// when the run was extended because its Poincaré points were still converging.
+    pub transient_periods_used: u64,
     pub stats: SolverStats,
+}
+
+impl Trajectory {
+    /// Mesh periods integrated (for the work counters; unbounded runs count as requested).
+    pub fn periods(&self, rs: &RunSettings) -> u64 {
+        self.transient_periods_used.max(rs.transient_periods) + rs.record_periods
+    }
 }
 
 /// Integrates and analyses one trajectory with `N` state components (2: x, v; 4: with one
@@ -94,6 +104,7 @@ fn run_with<const N: usize>(
                 spectrum: None,
                 lyapunov_exponent: None,
                 final_state: [0.0, 0.0],
+                transient_periods_used: rs.transient_periods,
                 stats: out.stats,
             })
         }
@@ -129,15 +140,102 @@ fn run_with<const N: usize>(
         spectrum,
         lyapunov_exponent,
         final_state,
+        transient_periods_used: rs.transient_periods,
         stats: out.stats,
     })
 }
 
-/// One trajectory from `initial`: transient discarded, window analysed. The largest
-/// Lyapunov exponent is computed when asked for, and also whenever the motion is not
-/// periodic (it tells chaos from aperiodic motion): the run is then repeated with the
-/// tangent carried along, which gives the same x(τ) bit for bit (tangents never steer the
-/// step size).
+/// Most extensions of one run (each is sized to verify the cycle, so one or two suffice
+/// unless the factor changes on the way).
+const MAX_EXTENSIONS: usize = 8;
+
+/// One leg of a run: its settings and start, so that the last leg can be repeated.
+struct Leg {
+    rs: RunSettings,
+    initial: [f64; 2],
+    /// Periods before this leg's start.
+    offset: u64,
+}
+
+/// `run_with` extended while the Poincaré points converge geometrically to a cycle not yet
+/// verified: each extension continues from the final state (the equation is T-periodic, so
+/// a restart at τ = 0 is the same trajectory), the previous window becoming transient,
+/// until the cycle is verified or the transient reaches `max_transient_periods`.
+fn run_extended<const N: usize>(
+    eq: &GearEquation,
+    rs: &RunSettings,
+    initial: [f64; 2],
+    opts: TrajectoryOptions,
+    cancel: &Cancel,
+) -> Result<(Trajectory, Leg), JobError> {
+    let start = |y: [f64; 2]| {
+        let mut y0 = [0.0; N];
+        y0[0] = y[0];
+        y0[1] = y[1];
+        if N >= 4 {
+            y0[2] = 1.0;
+        }
+        y0
+    };
+    let mut leg = Leg {
+        rs: *rs,
+        initial,
+        offset: 0,
+    };
+    let mut t = run_with::<N>(eq, rs, start(initial), opts, cancel)?;
+    let cap = rs.transient_cap();
+    let mut previous_last_max: Option<f64> = None;
+    for _ in 0..MAX_EXTENSIONS {
+        if matches!(t.motion, Motion::Periodic { .. } | Motion::Unbounded) {
+            break;
+        }
+        let Some(c) = detect_convergence(&t.poincare, rs.max_period as usize, rs.period_tolerance)
+        else {
+            break;
+        };
+        // An extended run must continue the convergence it was extended for: its window
+        // starts below where the previous one ended. Chaotic runs whose distances happened
+        // to fall over one window stop here.
+        if previous_last_max.is_some_and(|m| c.first_max > m) {
+            break;
+        }
+        previous_last_max = Some(c.last_max);
+        let used = leg.offset + leg.rs.transient_periods;
+        let room = cap.saturating_sub(used + rs.record_periods);
+        if room == 0 {
+            break;
+        }
+        let next = Leg {
+            rs: RunSettings {
+                transient_periods: c.periods_needed.min(room),
+                ..*rs
+            },
+            initial: t.final_state,
+            offset: used + rs.record_periods,
+        };
+        let mut t2 = run_with::<N>(eq, &next.rs, start(next.initial), opts, cancel)?;
+        t2.stats += t.stats;
+        if opts.extremes_over_whole_run {
+            t2.x_min = t2.x_min.zip(t.x_min).map(|(a, b)| a.min(b));
+            t2.x_max = t2.x_max.zip(t.x_max).map(|(a, b)| a.max(b));
+        }
+        if let Some(ts) = t2.time_series.as_mut() {
+            let shift = next.offset as f64 * eq.period;
+            ts.tau.iter_mut().for_each(|tau| *tau += shift);
+        }
+        t2.transient_periods_used = next.offset + next.rs.transient_periods;
+        t = t2;
+        leg = next;
+    }
+    Ok((t, leg))
+}
+
+/// One trajectory from `initial`: transient discarded, window analysed; the transient is
+/// extended (up to `max_transient_periods`) while the Poincaré points converge
+/// geometrically to a cycle not yet verified. The largest Lyapunov exponent is computed
+/// when asked for, and also whenever the motion is not periodic (it tells chaos from
+/// aperiodic motion): the last leg of the run is then repeated with the tangent carried
+/// along, which gives the same x(τ) bit for bit (tangents never steer the step size).
 pub fn run_trajectory(
     eq: &GearEquation,
     rs: &RunSettings,
@@ -145,18 +243,22 @@ pub fn run_trajectory(
     opts: TrajectoryOptions,
     cancel: &Cancel,
 ) -> Result<Trajectory, JobError> {
-    let with_tangent =
-        |opts| run_with::<4>(eq, rs, [initial[0], initial[1], 1.0, 0.0], opts, cancel);
     if opts.lyapunov {
-        return with_tangent(opts);
+        return run_extended::<4>(eq, rs, initial, opts, cancel).map(|(t, _)| t);
     }
-    let t = run_with::<2>(eq, rs, initial, opts, cancel)?;
+    let (t, leg) = run_extended::<2>(eq, rs, initial, opts, cancel)?;
     if matches!(t.motion, Motion::Periodic { .. } | Motion::Unbounded) {
         return Ok(t);
     }
-    let mut t2 = with_tangent(opts)?;
-    t2.stats += t.stats;
-    Ok(t2)
+    let y0 = [leg.initial[0], leg.initial[1], 1.0, 0.0];
+    let mut t2 = run_with::<4>(eq, &leg.rs, y0, opts, cancel)?;
+    // Same x(τ): keep the first run's window data, take the exponent.
+    let mut out = t;
+    out.lyapunov_exponent = t2.lyapunov_exponent;
+    out.motion = t2.motion;
+    t2.stats += out.stats;
+    out.stats = t2.stats;
+    Ok(out)
 }
 
 request_spec! {
@@ -219,6 +321,9 @@ pub struct SimulationResult {
     pub floquet_multipliers: Option<Vec<Complex>>,
     /// State `[x, v]` at the end of the run.
     pub final_state: [f64; 2],
+    /// Mesh periods integrated before the recorded window: transient_periods, or more when
+    /// the run was extended because its Poincaré points were still converging to a cycle.
+    pub transient_periods_used: u64,
     /// Work counters of the integrator and wall time.
     pub stats: SimulationStats,
 }
@@ -286,7 +391,7 @@ pub fn simulate(
         extremes_over_whole_run: false,
     };
     let mut t = run_trajectory(&eq, &rs, spec.initial, opts, cancel)?;
-    counters.add(1, rs.periods());
+    counters.add(1, t.periods(&rs));
     let mut floquet_multipliers = None;
     if let Motion::Periodic { period } = t.motion {
         let poll = || cancel.is_cancelled();
@@ -320,6 +425,7 @@ pub fn simulate(
         lyapunov_exponent: t.lyapunov_exponent,
         floquet_multipliers,
         final_state: t.final_state,
+        transient_periods_used: t.transient_periods_used,
         stats: SimulationStats {
             solver: t.stats,
             elapsed_ms: started.elapsed().as_secs_f64() * 1e3,

@@ -99,6 +99,11 @@ request_spec! {
         pub direction: SweepDirection = SweepDirection::Up,
         /// Initial state `[x0, v0]` (of every point, or of the first with continuation). Default `[0, 0]`.
         pub initial: [f64; 2] = [0.0, 0.0],
+        /// Attractors across the parameter: at each value, every attractor reached from these
+        /// initial states (and each previous attractor continued), matched to the previous
+        /// value's so that it keeps its id; the stream then has one `attractors` line per value
+        /// (`initial` and `continuation` do not apply). Default null: one trajectory per value.
+        pub attractors: Option<super::attractors::AttractorOptions> = None,
     }
 }
 
@@ -124,6 +129,9 @@ pub struct SweepPoint {
     /// Present when the motion is not periodic.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub lyapunov_exponent: Option<f64>,
+    /// Mesh periods integrated before the recorded window (more than transient_periods when
+    /// the run was extended because it was still converging to a cycle).
+    pub transient_periods_used: u64,
     #[serde(skip)]
     pub final_state: [f64; 2],
     #[serde(skip)]
@@ -183,6 +191,9 @@ impl SweepSpec {
         if self.points == 0 {
             problems.push("points", "must be at least 1");
         }
+        if let Some(a) = &self.attractors {
+            a.validate("attractors", &mut problems);
+        }
         let base = if problems.is_empty() {
             self.model.resolved()?
         } else {
@@ -229,6 +240,9 @@ impl SweepSpec {
             limits.max_work,
             "the work (points × periods per point)",
         )?;
+        if let Some(a) = &self.attractors {
+            a.check_limits("attractors", &rs, limits, self.total_points())?;
+        }
         Ok(base)
     }
 }
@@ -245,6 +259,7 @@ fn point(index: u64, value: f64, direction: SweepDirection, t: Trajectory) -> Sw
         x_max: t.x_max,
         poincare: t.poincare,
         lyapunov_exponent: if periodic { None } else { t.lyapunov_exponent },
+        transient_periods_used: t.transient_periods_used,
         final_state: t.final_state,
         stats: t.stats,
     }
@@ -274,7 +289,7 @@ pub fn sweep(
         let (value, direction) = spec.value_at(index);
         let model = spec.parameter.apply(&base, value).expect("validated");
         let t = run_trajectory(&model.equation(), &rs, initial, opts, cancel)?;
-        counters.add(1, rs.periods());
+        counters.add(1, t.periods(&rs));
         Ok(point(index, value, direction, t))
     };
     if spec.continuation {

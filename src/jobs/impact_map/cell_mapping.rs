@@ -185,7 +185,7 @@ pub(super) fn cell_mapping(
         |g| {
             let c = mapping.groups[g].cells[0];
             let t = run_trajectory(eq, &rs, centre(c), TrajectoryOptions::default(), cancel)?;
-            counters.add(1, rs.periods());
+            counters.add(1, t.periods(&rs));
             Ok(t)
         },
         |_, t| {
@@ -238,6 +238,7 @@ pub(super) fn cell_mapping(
                 basin_fraction: basin[a] as f64 / grid_cells as f64,
                 periodic_groups: groups_merged[a],
                 group_period: mapping.groups[g].period() as u32,
+                transient_periods_used: t.transient_periods_used,
             }
         })
         .collect();

@@ -44,13 +44,17 @@ pub(super) fn direct(
         |k| {
             let (i, j) = (k % nx as usize, k / nx as usize);
             let t = run_trajectory(eq, &rs, [x0[i], v0[j]], opts, cancel)?;
-            counters.add(1, rs.periods());
+            counters.add(1, t.periods(&rs));
             Ok(t)
         },
         |k, t| {
             counts.add(t.impact);
             solver += t.stats;
             current.impact.push(t.impact);
+            current
+                .transient_periods_used
+                .get_or_insert_with(Vec::new)
+                .push(t.transient_periods_used);
             current.period.push(match t.motion {
                 Motion::Periodic { period } => Some(period),
                 _ => None,

@@ -82,6 +82,11 @@ pub struct ImpactMapRow {
     /// Cell mapping: map steps from each cell to its periodic group (or out of the box).
     #[serde(skip_serializing_if = "Option::is_none")]
     pub steps: Option<Vec<u32>>,
+    /// Direct method: mesh periods integrated before each node's recorded window (above
+    /// transient_periods where the run was extended while converging). Absent for cell
+    /// mapping (each attractor reports its own).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub transient_periods_used: Option<Vec<u64>>,
 }
 
 /// An attractor found by cell mapping, integrated from one of its cells.
@@ -103,6 +108,9 @@ pub struct Attractor {
     pub periodic_groups: u32,
     /// Period of the first periodic group (map steps).
     pub group_period: u32,
+    /// Mesh periods integrated before its recorded window (above transient_periods when the
+    /// run was extended while converging).
+    pub transient_periods_used: u64,
 }
 
 impl ImpactMapRow {
@@ -114,6 +122,7 @@ impl ImpactMapRow {
             period: Vec::with_capacity(nx),
             attractor: None,
             steps: None,
+            transient_periods_used: None,
         }
     }
 }

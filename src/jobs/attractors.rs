@@ -1,0 +1,702 @@
+//! Attractors of one model from many initial states (`POST /v1/attractors`), and attractors
+//! followed across a parameter (a sweep with `attractors`): each value's attractors matched
+//! to the previous value's, so that an attractor keeps its id while it exists.
+
+use std::ops::ControlFlow;
+use std::time::Instant;
+
+use serde::{Deserialize, Serialize};
+use utoipa::ToSchema;
+
+use super::run_settings::request_spec;
+use super::simulation::{run_trajectory, Trajectory, TrajectoryOptions};
+use super::sweep::{SweepDirection, SweepSpec};
+use super::{
+    for_each_ordered, impact_map, Cancel, ImpactMapMethod, ImpactMapSpec, JobError, Limits,
+    RunSettings, WorkCounters,
+};
+use crate::analysis::attractors::{group_runs, match_attractors, representative, same_attractor};
+use crate::analysis::{ImpactState, Motion};
+use crate::model::{GearEquation, GearPair, Problems};
+use crate::solve::{SolverMethod, SolverSettings, SolverStats};
+
+/// How the initial states are followed to their attractors.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize, ToSchema)]
+#[serde(rename_all = "kebab-case")]
+pub enum AttractorMethod {
+    /// Every initial state integrated through the transient (grid nodes, or `samples`
+    /// random states).
+    #[default]
+    Direct,
+    /// Hsu's simple cell mapping over the grid (each attractor then integrated once).
+    CellMapping,
+}
+
+/// Where attractors are looked for, and how (the `attractors` object of a sweep, and the
+/// body of `POST /v1/attractors` besides its model and run settings).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, ToSchema)]
+#[serde(default, deny_unknown_fields)]
+pub struct AttractorOptions {
+    /// `direct` (default) or `cell-mapping`.
+    pub method: AttractorMethod,
+    /// Range of x0 `[min, max]` of the initial states. Default `[-2, 2]` (the paper's box).
+    pub x_range: [f64; 2],
+    /// Range of v0 `[min, max]` of the initial states. Default `[-2, 1]`.
+    pub v_range: [f64; 2],
+    /// Grid `[nx, ny]` of initial states (direct, unless `samples` > 0) or of cells (cell
+    /// mapping), both ends of each range included. Default `[40, 30]`.
+    pub grid: [u64; 2],
+    /// Direct method: this many initial states drawn uniformly at random over the box
+    /// instead of the grid (0 = use the grid). Basin fractions then come with their
+    /// binomial standard error. Default 0.
+    pub samples: u64,
+    /// Seed of the random initial states (the same seed gives the same states). Default 1.
+    pub seed: u64,
+    /// Cell mapping: margin of the cell space beyond the box, as a fraction of each range
+    /// (as for impact maps). 0 ≤ margin ≤ 2; default 0.5.
+    pub margin: f64,
+    /// Cell mapping: mesh periods per map step, 1 ≤ map_periods ≤ 16. Default 4.
+    pub map_periods: u32,
+    /// Cell mapping: dopri5 tolerance of the cell images, 1e-12 ≤ map_tolerance ≤ 1e-3
+    /// (exact images with the exact solver). Default 1e-6.
+    pub map_tolerance: f64,
+    /// Sweeps: largest distance (in (x, v), between Poincaré sets) at which an attractor at
+    /// one value is taken to continue one at the previous value when no continuation run
+    /// decided it. 0 < match_distance ≤ 100; default 0.5.
+    pub match_distance: f64,
+}
+
+impl Default for AttractorOptions {
+    fn default() -> Self {
+        AttractorOptions {
+            method: AttractorMethod::Direct,
+            x_range: [-2.0, 2.0],
+            v_range: [-2.0, 1.0],
+            grid: [40, 30],
+            samples: 0,
+            seed: 1,
+            margin: 0.5,
+            map_periods: 4,
+            map_tolerance: 1e-6,
+            match_distance: 0.5,
+        }
+    }
+}
+
+impl AttractorOptions {
+    /// Initial states followed: grid nodes, or samples.
+    pub fn initial_states(&self) -> u64 {
+        if self.method == AttractorMethod::Direct && self.samples > 0 {
+            self.samples
+        } else {
+            self.grid[0].saturating_mul(self.grid[1])
+        }
+    }
+
+    /// Checks the options; fields are named under `at` (`""` for the top level).
+    pub fn validate(&self, at: &str, problems: &mut Problems) {
+        let f = |name: &str| {
+            if at.is_empty() {
+                name.to_string()
+            } else {
+                format!("{at}.{name}")
+            }
+        };
+        for (field, r) in [("x_range", self.x_range), ("v_range", self.v_range)] {
+            if !r.iter().all(|v| v.is_finite() && v.abs() <= 1e3) {
+                problems.push(
+                    f(field),
+                    "both ends must be finite numbers with |value| ≤ 1000",
+                );
+            } else if r[0] >= r[1] {
+                problems.push(
+                    f(field),
+                    format!("must be increasing, [min, max], got [{}, {}]", r[0], r[1]),
+                );
+            }
+        }
+        for (i, n) in self.grid.iter().enumerate() {
+            if *n == 0 {
+                problems.push(f(&format!("grid[{i}]")), "must be at least 1");
+            }
+        }
+        if self.samples > 0 && self.method == AttractorMethod::CellMapping {
+            problems.push(
+                f("samples"),
+                "random samples need method `direct`; cell mapping covers the grid",
+            );
+        }
+        if !self.margin.is_finite() || !(0.0..=2.0).contains(&self.margin) {
+            problems.push(
+                f("margin"),
+                format!("must satisfy 0 ≤ margin ≤ 2, got {}", self.margin),
+            );
+        }
+        if !(1..=16).contains(&self.map_periods) {
+            problems.push(
+                f("map_periods"),
+                format!(
+                    "must satisfy 1 ≤ map_periods ≤ 16, got {}",
+                    self.map_periods
+                ),
+            );
+        }
+        if !self.map_tolerance.is_finite() || !(1e-12..=1e-3).contains(&self.map_tolerance) {
+            problems.push(
+                f("map_tolerance"),
+                format!(
+                    "must satisfy 1e-12 ≤ map_tolerance ≤ 1e-3, got {}",
+                    self.map_tolerance
+                ),
+            );
+        }
+        if !self.match_distance.is_finite()
+            || !(self.match_distance > 0.0 && self.match_distance <= 100.0)
+        {
+            problems.push(
+                f("match_distance"),
+                format!(
+                    "must satisfy 0 < match_distance ≤ 100, got {}",
+                    self.match_distance
+                ),
+            );
+        }
+    }
+
+    /// The work of one search in trajectory-periods (cell mapping: one map evaluation per
+    /// cell of the box and its margin, counted as map_periods periods).
+    pub fn work(&self, rs: &RunSettings) -> u64 {
+        match self.method {
+            AttractorMethod::Direct => self.initial_states().saturating_mul(rs.periods()),
+            AttractorMethod::CellMapping => {
+                let side =
+                    |n: u64| n.saturating_mul(1 + 2 * self.margin.clamp(0.0, 2.0).ceil() as u64);
+                side(self.grid[0])
+                    .saturating_mul(side(self.grid[1]))
+                    .saturating_mul(u64::from(self.map_periods))
+            }
+        }
+    }
+
+    /// Checks the size of one search against the service's limits.
+    pub fn check_limits(
+        &self,
+        at: &str,
+        rs: &RunSettings,
+        limits: &Limits,
+        per: u64,
+    ) -> Result<(), JobError> {
+        let field = |name: &str| {
+            if at.is_empty() {
+                name.to_string()
+            } else {
+                format!("{at}.{name}")
+            }
+        };
+        let states_field = if self.method == AttractorMethod::Direct && self.samples > 0 {
+            field("samples")
+        } else {
+            field("grid")
+        };
+        limits.check(
+            &states_field,
+            self.initial_states(),
+            limits.max_grid_cells,
+            "the number of initial states",
+        )?;
+        limits.check(
+            &states_field,
+            self.work(rs).saturating_mul(per),
+            limits.max_work,
+            "the work (initial states × periods, per parameter value × values)",
+        )
+    }
+}
+
+/// The exact solver where the stiffness allows it (rectangular, constant), else dopri5 at
+/// the request's tolerances: what `solver.method = "exact"`, the default of the ensemble
+/// kinds, means for them.
+pub(crate) fn exact_where_possible(rs: RunSettings, model: &GearPair) -> RunSettings {
+    let mut rs = rs;
+    if rs.solver.method == SolverMethod::Exact && !model.stiffness.is_piecewise_constant() {
+        rs.solver.method = SolverMethod::Dopri5;
+    }
+    rs
+}
+
+/// The solver default of the ensemble kinds (attractors, parameter maps).
+pub(crate) const ENSEMBLE_SOLVER: SolverSettings = SolverSettings {
+    method: SolverMethod::Exact,
+    rtol: 1e-9,
+    atol: 1e-9,
+};
+
+request_spec! {
+    solver_default = crate::jobs::attractors::ENSEMBLE_SOLVER,
+        "The integrator. Default `exact` (the exact piecewise-analytic solver) where the \
+         stiffness is piecewise constant; with a Fourier stiffness `exact` means dopri5 at \
+         rtol, atol (default 1e-9).";
+    /// `POST /v1/attractors`: every attractor reached from a set of initial states.
+    pub struct AttractorSpec {
+        /// The gear pair; defaults to the paper preset.
+        pub model: GearPair = GearPair::default(),
+        /// `direct` (default) or `cell-mapping`.
+        pub method: AttractorMethod = AttractorMethod::Direct,
+        /// Range of x0 `[min, max]` of the initial states. Default `[-2, 2]` (the paper's box).
+        pub x_range: [f64; 2] = [-2.0, 2.0],
+        /// Range of v0 `[min, max]` of the initial states. Default `[-2, 1]`.
+        pub v_range: [f64; 2] = [-2.0, 1.0],
+        /// Grid `[nx, ny]` of initial states (direct, unless `samples` > 0) or of cells (cell
+        /// mapping), both ends of each range included. Default `[40, 30]`.
+        pub grid: [u64; 2] = [40, 30],
+        /// Direct method: this many initial states drawn uniformly at random over the box
+        /// instead of the grid (0 = use the grid); basin fractions then come with their
+        /// binomial standard error. Default 0.
+        pub samples: u64 = 0,
+        /// Seed of the random initial states. Default 1.
+        pub seed: u64 = 1,
+        /// Cell mapping: margin of the cell space beyond the box (fraction of each range),
+        /// 0 ≤ margin ≤ 2. Default 0.5.
+        pub margin: f64 = 0.5,
+        /// Cell mapping: mesh periods per map step, 1 ≤ map_periods ≤ 16. Default 4.
+        pub map_periods: u32 = 4,
+        /// Cell mapping: dopri5 tolerance of the cell images, 1e-12 ≤ map_tolerance ≤ 1e-3.
+        /// Default 1e-6.
+        pub map_tolerance: f64 = 1e-6,
+    }
+}
+
+/// One attractor found.
+#[derive(Debug, Clone, PartialEq, Serialize, ToSchema)]
+pub struct FoundAttractor {
+    /// Its id: in order of first appearance among the initial states (sweeps: kept while
+    /// the attractor exists).
+    pub id: u32,
+    /// Periodic (with its period), chaotic (a strange attractor: a set, not a cycle),
+    /// aperiodic, or unbounded (runs that escaped).
+    pub motion: Motion,
+    /// The period in mesh periods; null when not periodic.
+    pub period: Option<u32>,
+    /// Impact state over the recorded window; null for unbounded motion.
+    pub impact: Option<ImpactState>,
+    /// Poincaré set: one cycle (period points) of a periodic orbit, the recorded cloud of
+    /// a chaotic or aperiodic one.
+    pub poincare: Vec<[f64; 2]>,
+    /// Largest Lyapunov exponent, for motion that is not periodic.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub lyapunov_exponent: Option<f64>,
+    /// Fraction of the initial states (grid nodes or samples; cell mapping: cells that stay
+    /// in the cell space) that end on it. The fractions sum to 1.
+    pub basin_fraction: f64,
+    /// Standard error of basin_fraction for random samples, √(f(1−f)/n); null for a grid.
+    pub basin_fraction_error: Option<f64>,
+    /// Initial states (or cells) in its basin.
+    pub initial_states: u64,
+    /// Mesh periods integrated before the recorded window of its representative run.
+    pub transient_periods_used: u64,
+    /// A state on the attractor at a Poincaré instant (the end of its representative run).
+    pub final_state: [f64; 2],
+}
+
+/// Work counters of an attractor search.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, ToSchema)]
+pub struct AttractorStats {
+    /// Trajectories integrated through a transient.
+    pub trajectories: u64,
+    #[serde(flatten)]
+    pub solver: SolverStats,
+    /// Wall time, milliseconds.
+    pub elapsed_ms: f64,
+}
+
+/// The attractors of one model.
+#[derive(Debug, Clone, PartialEq, Serialize, ToSchema)]
+pub struct AttractorsResult {
+    /// Every attractor reached, by id.
+    pub attractors: Vec<FoundAttractor>,
+    /// Initial states followed (grid nodes, samples or cells).
+    pub initial_states: u64,
+    /// Cell mapping: fraction of cells whose images leave the cell space (not counted in
+    /// the basin fractions). Absent for the direct method.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub sink_fraction: Option<f64>,
+    pub stats: AttractorStats,
+}
+
+impl AttractorSpec {
+    /// The search options of this request.
+    pub fn options(&self) -> AttractorOptions {
+        AttractorOptions {
+            method: self.method,
+            x_range: self.x_range,
+            v_range: self.v_range,
+            grid: self.grid,
+            samples: self.samples,
+            seed: self.seed,
+            margin: self.margin,
+            map_periods: self.map_periods,
+            map_tolerance: self.map_tolerance,
+            ..AttractorOptions::default()
+        }
+    }
+
+    pub fn validate(&self, limits: &Limits) -> Result<(), JobError> {
+        let mut problems = Problems::default();
+        self.model.validate("model", &mut problems);
+        let rs = exact_where_possible(self.run_settings(), &self.model);
+        rs.validate(&self.model, &mut problems);
+        self.options().validate("", &mut problems);
+        problems.into_result()?;
+        rs.check_limits(limits)?;
+        self.options().check_limits("", &rs, limits, 1)
+    }
+}
+
+/// SplitMix64: a small, well-mixed generator for reproducible random initial states.
+struct SplitMix64(u64);
+impl SplitMix64 {
+    fn next_f64(&mut self) -> f64 {
+        self.0 = self.0.wrapping_add(0x9E37_79B9_7F4A_7C15);
+        let mut z = self.0;
+        z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
+        z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
+        z ^= z >> 31;
+        (z >> 11) as f64 / (1u64 << 53) as f64
+    }
+}
+
+/// The initial states of the direct method, in order.
+pub fn initial_states(opts: &AttractorOptions) -> Vec<[f64; 2]> {
+    let [x, v] = [opts.x_range, opts.v_range];
+    if opts.samples > 0 {
+        let mut rng = SplitMix64(opts.seed);
+        return (0..opts.samples)
+            .map(|_| {
+                let a = rng.next_f64();
+                let b = rng.next_f64();
+                [x[0] + a * (x[1] - x[0]), v[0] + b * (v[1] - v[0])]
+            })
+            .collect();
+    }
+    let xs = super::impact_map::grid_nodes(x, opts.grid[0]);
+    let vs = super::impact_map::grid_nodes(v, opts.grid[1]);
+    vs.iter()
+        .flat_map(|&v0| xs.iter().map(move |&x0| [x0, v0]))
+        .collect()
+}
+
+/// What a search hands back besides the attractors: the attractor each extra seed ended on.
+pub struct Search {
+    pub result: AttractorsResult,
+    /// For each extra seed, the attractor (index into `result.attractors`) it ended on.
+    pub seed_attractor: Vec<usize>,
+}
+
+fn found(id: usize, t: &Trajectory, count: u64, total: u64, sampled: bool) -> FoundAttractor {
+    let f = if total > 0 {
+        count as f64 / total as f64
+    } else {
+        0.0
+    };
+    let periodic = matches!(t.motion, Motion::Periodic { .. });
+    FoundAttractor {
+        id: id as u32,
+        motion: t.motion,
+        period: match t.motion {
+            Motion::Periodic { period } => Some(period),
+            _ => None,
+        },
+        impact: t.impact,
+        poincare: representative(t.motion, &t.poincare).to_vec(),
+        lyapunov_exponent: if periodic { None } else { t.lyapunov_exponent },
+        basin_fraction: f,
+        basin_fraction_error: sampled.then(|| (f * (1.0 - f) / total.max(1) as f64).sqrt()),
+        initial_states: count,
+        transient_periods_used: t.transient_periods_used,
+        final_state: t.final_state,
+    }
+}
+
+/// Tolerance within which two cycles are one attractor.
+fn cycle_tolerance(rs: &RunSettings) -> f64 {
+    (100.0 * rs.period_tolerance).max(1e-4)
+}
+
+/// Finds the attractors of `model` from the initial states of `opts`, plus the attractors
+/// reached from `extra_seeds` (continuations in a sweep: they join the attractors found, with
+/// zero basin fraction when no initial state reached them, and count in no basin).
+#[allow(clippy::too_many_arguments)]
+pub fn search(
+    model: &GearPair,
+    rs: &RunSettings,
+    opts: &AttractorOptions,
+    extra_seeds: &[[f64; 2]],
+    limits: &Limits,
+    pool: &rayon::ThreadPool,
+    cancel: &Cancel,
+    counters: &WorkCounters,
+) -> Result<Search, JobError> {
+    let started = Instant::now();
+    let eq: GearEquation = model.equation();
+    let mut stats = SolverStats::default();
+    let run_all = |states: &[[f64; 2]],
+                   stats: &mut SolverStats|
+     -> Result<Vec<Trajectory>, JobError> {
+        let mut out = Vec::with_capacity(states.len());
+        for_each_ordered(
+            pool,
+            states.len(),
+            cancel,
+            |k| {
+                let t = run_trajectory(&eq, rs, states[k], TrajectoryOptions::default(), cancel)?;
+                counters.add(1, t.periods(rs));
+                Ok(t)
+            },
+            |_, t| {
+                *stats += t.stats;
+                out.push(t);
+                ControlFlow::Continue(())
+            },
+        )?;
+        Ok(out)
+    };
+    // (representative run, basin count) per attractor, and the basin's denominator.
+    let (mut reps, mut counts, total, sink_fraction, mut trajectories) = match opts.method {
+        AttractorMethod::Direct => {
+            let states = initial_states(opts);
+            let runs = run_all(&states, &mut stats)?;
+            let keys: Vec<(Motion, &[[f64; 2]])> =
+                runs.iter().map(|t| (t.motion, &t.poincare[..])).collect();
+            let (of_run, representatives) = group_runs(&keys, cycle_tolerance(rs));
+            let mut counts = vec![0u64; representatives.len()];
+            for a in of_run {
+                counts[a] += 1;
+            }
+            let n = runs.len() as u64;
+            let reps: Vec<Trajectory> = representatives.iter().map(|&r| runs[r].clone()).collect();
+            (reps, counts, n, None, n)
+        }
+        AttractorMethod::CellMapping => {
+            let spec = ImpactMapSpec {
+                model: model.clone(),
+                x_range: opts.x_range,
+                v_range: opts.v_range,
+                grid: opts.grid,
+                method: ImpactMapMethod::CellMapping,
+                margin: opts.margin,
+                map_periods: opts.map_periods,
+                map_tolerance: opts.map_tolerance,
+                transient_periods: rs.transient_periods,
+                max_transient_periods: rs.max_transient_periods,
+                record_periods: rs.record_periods,
+                max_period: rs.max_period,
+                period_tolerance: rs.period_tolerance,
+                solver: rs.solver,
+                ..ImpactMapSpec::default()
+            };
+            let map = impact_map(&spec, limits, pool, cancel, counters, false, |_| {
+                ControlFlow::Continue(())
+            })?;
+            stats += map.stats.solver;
+            let found = map.attractors.unwrap_or_default();
+            // Continue each cell-mapping attractor from its last Poincaré point: its
+            // final state and exponent, and chaotic groups re-identified as sets.
+            let starts: Vec<[f64; 2]> = found
+                .iter()
+                .map(|a| a.poincare.last().copied().unwrap_or([0.0, 0.0]))
+                .collect();
+            let runs = run_all(&starts, &mut stats)?;
+            let keys: Vec<(Motion, &[[f64; 2]])> =
+                runs.iter().map(|t| (t.motion, &t.poincare[..])).collect();
+            let (of_run, representatives) = group_runs(&keys, cycle_tolerance(rs));
+            let mut counts = vec![0u64; representatives.len()];
+            for (a, cm) in of_run.iter().zip(&found) {
+                counts[*a] += cm.cells;
+            }
+            let in_box: u64 = counts.iter().sum();
+            let reps: Vec<Trajectory> = representatives.iter().map(|&r| runs[r].clone()).collect();
+            let trajectories = map.stats.trajectories + runs.len() as u64;
+            (reps, counts, in_box, map.sink_fraction, trajectories)
+        }
+    };
+    // Extra seeds: matched to the attractors found, or new attractors of zero basin.
+    let seeds = run_all(extra_seeds, &mut stats)?;
+    trajectories += seeds.len() as u64;
+    let tol = cycle_tolerance(rs);
+    let mut seed_attractor = Vec::with_capacity(seeds.len());
+    for t in seeds {
+        let key = (t.motion, &t.poincare[..]);
+        match reps
+            .iter()
+            .position(|r| same_attractor((r.motion, &r.poincare[..]), key, tol))
+        {
+            Some(a) => seed_attractor.push(a),
+            None => {
+                reps.push(t);
+                counts.push(0);
+                seed_attractor.push(reps.len() - 1);
+            }
+        }
+    }
+    let sampled = opts.method == AttractorMethod::Direct && opts.samples > 0;
+    let attractors = reps
+        .iter()
+        .zip(&counts)
+        .enumerate()
+        .map(|(a, (t, &c))| found(a, t, c, total, sampled))
+        .collect();
+    Ok(Search {
+        result: AttractorsResult {
+            attractors,
+            initial_states: opts.initial_states(),
+            sink_fraction,
+            stats: AttractorStats {
+                trajectories,
+                solver: stats,
+                elapsed_ms: started.elapsed().as_secs_f64() * 1e3,
+            },
+        },
+        seed_attractor,
+    })
+}
+
+/// Runs `POST /v1/attractors`.
+pub fn attractors(
+    spec: &AttractorSpec,
+    limits: &Limits,
+    pool: &rayon::ThreadPool,
+    cancel: &Cancel,
+    counters: &WorkCounters,
+) -> Result<AttractorsResult, JobError> {
+    spec.validate(limits)?;
+    let model = spec.model.resolved()?;
+    let rs = exact_where_possible(spec.run_settings(), &model);
+    search(
+        &model,
+        &rs,
+        &spec.options(),
+        &[],
+        limits,
+        pool,
+        cancel,
+        counters,
+    )
+    .map(|s| s.result)
+}
+
+/// One parameter value of a sweep with attractors (one NDJSON line, `"type": "attractors"`).
+#[derive(Debug, Clone, PartialEq, Serialize, ToSchema)]
+pub struct AttractorSweepPoint {
+    /// Position in the stream, from 0.
+    pub index: u64,
+    /// The parameter's value.
+    pub value: f64,
+    /// `up` or `down`.
+    pub direction: SweepDirection,
+    /// The attractors at this value; ids persist from value to value while an attractor
+    /// exists (matched by continuation from its previous state, else by the distance of
+    /// Poincaré sets).
+    pub attractors: Vec<FoundAttractor>,
+    /// Ids that appear at this value (all of them at the first value).
+    pub born: Vec<u32>,
+    /// Ids of the previous value that are gone.
+    pub lost: Vec<u32>,
+}
+
+/// The end of a sweep with attractors (the `"type": "done"` line).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, ToSchema)]
+pub struct AttractorSweepSummary {
+    /// Parameter values computed.
+    pub points: u64,
+    /// Distinct attractor ids over the sweep.
+    pub attractors: u64,
+    pub stats: AttractorStats,
+}
+
+/// A sweep that finds the attractors at each value and keeps their ids across values.
+/// Each value's search also continues every attractor of the previous value from its final
+/// state, which both follows it through changes of its period and decides the matching.
+pub fn attractor_sweep(
+    spec: &SweepSpec,
+    opts: &AttractorOptions,
+    limits: &Limits,
+    pool: &rayon::ThreadPool,
+    cancel: &Cancel,
+    counters: &WorkCounters,
+    mut emit: impl FnMut(AttractorSweepPoint) -> ControlFlow<()> + Send,
+) -> Result<AttractorSweepSummary, JobError> {
+    let base = spec.prepare(limits)?;
+    let started = Instant::now();
+    let total = spec.total_points();
+    let mut stats = SolverStats::default();
+    let mut trajectories = 0u64;
+    let mut previous: Vec<FoundAttractor> = Vec::new();
+    let mut next_id = 0u32;
+    for index in 0..total {
+        if cancel.is_cancelled() {
+            return Err(cancel.error());
+        }
+        let (value, direction) = spec.value_at(index);
+        let model = spec.parameter.apply(&base, value).expect("validated");
+        let rs = exact_where_possible(spec.run_settings(), &model);
+        let seeds: Vec<[f64; 2]> = previous
+            .iter()
+            .filter(|a| a.motion != Motion::Unbounded)
+            .map(|a| a.final_state)
+            .collect();
+        let seeded: Vec<usize> = (0..previous.len())
+            .filter(|&k| previous[k].motion != Motion::Unbounded)
+            .collect();
+        let s = search(&model, &rs, opts, &seeds, limits, pool, cancel, counters)?;
+        stats += s.result.stats.solver;
+        trajectories += s.result.stats.trajectories;
+        let mut found = s.result.attractors;
+        let mut continued = vec![None; previous.len()];
+        for (k, &a) in seeded.iter().zip(&s.seed_attractor) {
+            continued[*k] = Some(a);
+        }
+        let prev_sets: Vec<&[[f64; 2]]> = previous.iter().map(|a| &a.poincare[..]).collect();
+        let new_sets: Vec<&[[f64; 2]]> = found.iter().map(|a| &a.poincare[..]).collect();
+        let of_new = match_attractors(&prev_sets, &new_sets, &continued, opts.match_distance);
+        let mut born = Vec::new();
+        for (a, m) in found.iter_mut().zip(&of_new) {
+            a.id = match m {
+                Some(k) => previous[*k].id,
+                None => {
+                    next_id += 1;
+                    born.push(next_id - 1);
+                    next_id - 1
+                }
+            };
+        }
+        let lost: Vec<u32> = previous
+            .iter()
+            .enumerate()
+            .filter(|(k, _)| !of_new.contains(&Some(*k)))
+            .map(|(_, a)| a.id)
+            .collect();
+        found.sort_by_key(|a| a.id);
+        previous = found.clone();
+        let line = AttractorSweepPoint {
+            index,
+            value,
+            direction,
+            attractors: found,
+            born,
+            lost,
+        };
+        if emit(line).is_break() {
+            cancel.cancel();
+            return Err(JobError::Cancelled);
+        }
+    }
+    Ok(AttractorSweepSummary {
+        points: total,
+        attractors: u64::from(next_id),
+        stats: AttractorStats {
+            trajectories,
+            solver: stats,
+            elapsed_ms: started.elapsed().as_secs_f64() * 1e3,
+        },
+    })
+}

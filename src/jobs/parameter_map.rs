@@ -1,0 +1,435 @@
+//! Two-parameter regime maps (`POST /v1/parameter-maps`): a grid over two model parameters,
+//! each node one trajectory (from `initial`, or along x from the neighbour's final state
+//! with `continuation`), classified by motion, period, impact state and largest Lyapunov
+//! exponent; rows of equal y are delivered in order.
+
+use std::ops::ControlFlow;
+use std::time::Instant;
+
+use serde::{Deserialize, Serialize};
+use utoipa::ToSchema;
+
+use super::attractors::exact_where_possible;
+use super::run_settings::request_spec;
+use super::simulation::{check_initial, run_trajectory, Trajectory, TrajectoryOptions};
+use super::{
+    for_each_ordered, Cancel, ImpactCounts, JobError, Limits, RunSettings, SweepParameter,
+    WorkCounters,
+};
+use crate::analysis::{monodromy, ImpactState, Motion};
+use crate::model::{GearPair, Problems};
+use crate::solve::{RunLimits, SolverStats};
+
+/// One axis of a parameter map.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize, ToSchema)]
+#[serde(deny_unknown_fields)]
+pub struct MapAxis {
+    /// The model parameter along this axis (as for sweeps).
+    pub parameter: SweepParameter,
+    /// First value.
+    pub start: f64,
+    /// Last value.
+    pub stop: f64,
+    /// Number of values, evenly spaced with both ends included; ≥ 1.
+    pub points: u64,
+}
+
+impl MapAxis {
+    pub fn values(&self) -> Vec<f64> {
+        super::impact_map::grid_nodes([self.start, self.stop], self.points)
+    }
+}
+
+/// What the SVG heat map shows.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize, ToSchema)]
+#[serde(rename_all = "snake_case")]
+pub enum MapFigure {
+    /// The period of periodic nodes (chaotic, aperiodic and unbounded ones apart).
+    #[default]
+    Period,
+    /// The impact state.
+    Impact,
+    /// The largest Lyapunov exponent, in bands.
+    Lyapunov,
+}
+
+request_spec! {
+    solver_default = crate::jobs::attractors::ENSEMBLE_SOLVER,
+        "The integrator. Default `exact` (the exact piecewise-analytic solver) where the \
+         stiffness is piecewise constant; with a Fourier stiffness `exact` means dopri5 at \
+         rtol, atol (default 1e-9).";
+    /// `POST /v1/parameter-maps`: motion over a grid of two parameters.
+    pub struct ParameterMapSpec {
+        /// The gear pair at which the other parameters stay; defaults to the paper preset.
+        pub model: GearPair = GearPair::default(),
+        /// The parameter along x (the row). Default `{"parameter": "omega", "start": 0.7,
+        /// "stop": 1.7, "points": 21}`.
+        pub x_parameter: MapAxis = MapAxis {
+            parameter: SweepParameter::Omega,
+            start: 0.7,
+            stop: 1.7,
+            points: 21,
+        },
+        /// The parameter along y (one row per value). Default `{"parameter": "zeta",
+        /// "start": 0, "stop": 0.1, "points": 11}`.
+        pub y_parameter: MapAxis = MapAxis {
+            parameter: SweepParameter::Zeta,
+            start: 0.0,
+            stop: 0.1,
+            points: 11,
+        },
+        /// Initial state `[x0, v0]` of every node (with continuation: of each row's first
+        /// node). Default `[0, 0]`.
+        pub initial: [f64; 2] = [0.0, 0.0],
+        /// Each node of a row starts from the final state of its neighbour at the previous x
+        /// value (rows then run one task each, in parallel with each other). Default false.
+        pub continuation: bool = false,
+        /// What the SVG heat map (`Accept: image/svg+xml`) shows: `period` (default),
+        /// `impact` or `lyapunov`.
+        pub figure: MapFigure = MapFigure::Period,
+    }
+}
+
+/// One row of the map: every x value at one y value (one NDJSON line, `"type": "row"`).
+#[derive(Debug, Clone, PartialEq, Serialize, ToSchema)]
+pub struct ParameterMapRow {
+    /// Row index j (y_value = y_values[j]).
+    pub index: u64,
+    /// The row's y value.
+    pub y_value: f64,
+    /// Motion of each node along x.
+    pub motion: Vec<Motion>,
+    /// Period of each node in mesh periods; null when not periodic.
+    pub period: Vec<Option<u32>>,
+    /// Impact state of each node; null for unbounded motion.
+    pub impact: Vec<Option<ImpactState>>,
+    /// Largest Lyapunov exponent of each node: from the Floquet multipliers for periodic
+    /// motion (ln max|μ| / pT), from the tangent's growth over the window otherwise; null
+    /// for unbounded motion.
+    pub lyapunov_exponent: Vec<Option<f64>>,
+    /// Exact minimum of x over each node's recorded window; null when unbounded.
+    pub x_min: Vec<Option<f64>>,
+    /// Exact maximum of x over each node's recorded window; null when unbounded.
+    pub x_max: Vec<Option<f64>>,
+    /// Mesh periods integrated before each node's recorded window.
+    pub transient_periods_used: Vec<u64>,
+}
+
+/// Nodes per motion kind.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq, Serialize, ToSchema)]
+pub struct MotionCounts {
+    pub periodic: u64,
+    pub chaotic: u64,
+    pub aperiodic: u64,
+    pub unbounded: u64,
+}
+
+/// Work counters and wall time of a map.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, ToSchema)]
+pub struct ParameterMapStats {
+    /// Trajectories integrated (one per node).
+    pub trajectories: u64,
+    #[serde(flatten)]
+    pub solver: SolverStats,
+    /// Wall time, milliseconds.
+    pub elapsed_ms: f64,
+}
+
+/// The end of a map stream (`"type": "done"`).
+#[derive(Debug, Clone, PartialEq, Serialize, ToSchema)]
+pub struct ParameterMapSummary {
+    /// The x values (columns).
+    pub x_values: Vec<f64>,
+    /// The y values (rows).
+    pub y_values: Vec<f64>,
+    /// Nodes per motion kind.
+    pub motions: MotionCounts,
+    /// Nodes per impact state.
+    pub impacts: ImpactCounts,
+    pub stats: ParameterMapStats,
+}
+
+/// The whole map as one JSON document.
+#[derive(Debug, Clone, PartialEq, Serialize, ToSchema)]
+pub struct ParameterMapResult {
+    /// The parameter along x.
+    pub x_parameter: SweepParameter,
+    /// The parameter along y.
+    pub y_parameter: SweepParameter,
+    /// The rows in order of y.
+    pub rows: Vec<ParameterMapRow>,
+    #[serde(flatten)]
+    pub summary: ParameterMapSummary,
+}
+
+impl ParameterMapSpec {
+    pub fn validate(&self, limits: &Limits) -> Result<(), JobError> {
+        self.prepare(limits).map(|_| ())
+    }
+
+    /// The run settings: exact where the stiffness allows.
+    pub fn effective_run_settings(&self, model: &GearPair) -> RunSettings {
+        exact_where_possible(self.run_settings(), model)
+    }
+
+    /// Validates, then returns the base model (geometry-derived stiffness resolved).
+    pub fn prepare(&self, limits: &Limits) -> Result<GearPair, JobError> {
+        let mut problems = Problems::default();
+        self.model.validate("model", &mut problems);
+        check_initial("initial", self.initial, &mut problems);
+        let rs = self.effective_run_settings(&self.model);
+        rs.validate(&self.model, &mut problems);
+        for (field, axis) in [
+            ("x_parameter", &self.x_parameter),
+            ("y_parameter", &self.y_parameter),
+        ] {
+            if axis.points == 0 {
+                problems.push(format!("{field}.points"), "must be at least 1");
+            }
+            for (end, v) in [("start", axis.start), ("stop", axis.stop)] {
+                if !v.is_finite() {
+                    problems.push(
+                        format!("{field}.{end}"),
+                        format!("must be a finite number, got {v}"),
+                    );
+                }
+            }
+        }
+        if self.x_parameter.parameter == self.y_parameter.parameter {
+            problems.push(
+                "y_parameter.parameter",
+                "must differ from x_parameter.parameter",
+            );
+        }
+        let base = if problems.is_empty() {
+            self.model.resolved()?
+        } else {
+            self.model.clone()
+        };
+        if problems.is_empty() {
+            // The valid ranges are intervals, so four valid corners mean a valid grid.
+            'corners: for (xe, x) in [
+                ("start", self.x_parameter.start),
+                ("stop", self.x_parameter.stop),
+            ] {
+                for (ye, y) in [
+                    ("start", self.y_parameter.start),
+                    ("stop", self.y_parameter.stop),
+                ] {
+                    match self.node_model(&base, x, y) {
+                        None => {
+                            problems.push(
+                                "x_parameter.parameter",
+                                "a stiffness parameter needs model.stiffness.kind rectangular",
+                            );
+                            break 'corners;
+                        }
+                        Some(m) => {
+                            let mut p = Problems::default();
+                            m.validate("model", &mut p);
+                            for e in p.0 {
+                                problems.push(
+                                    format!("x_parameter.{xe}"),
+                                    format!(
+                                        "with y_parameter.{ye} gives an invalid model: {} {}",
+                                        e.field, e.message
+                                    ),
+                                );
+                            }
+                        }
+                    }
+                }
+            }
+        }
+        problems.into_result()?;
+        rs.check_limits(limits)?;
+        let nodes = self
+            .x_parameter
+            .points
+            .saturating_mul(self.y_parameter.points);
+        limits.check(
+            "x_parameter.points",
+            nodes,
+            limits.max_grid_cells,
+            "the number of nodes (x points × y points)",
+        )?;
+        limits.check(
+            "x_parameter.points",
+            nodes.saturating_mul(rs.periods()),
+            limits.max_work,
+            "the work (nodes × periods per node)",
+        )?;
+        Ok(base)
+    }
+
+    fn node_model(&self, base: &GearPair, x: f64, y: f64) -> Option<GearPair> {
+        let m = self.x_parameter.parameter.apply(base, x)?;
+        self.y_parameter.parameter.apply(&m, y)
+    }
+}
+
+/// A node's trajectory and its exponent.
+struct Node {
+    t: Trajectory,
+    lyapunov: Option<f64>,
+}
+
+fn run_node(
+    model: &GearPair,
+    rs: &RunSettings,
+    initial: [f64; 2],
+    cancel: &Cancel,
+) -> Result<Node, JobError> {
+    let eq = model.equation();
+    let mut t = run_trajectory(&eq, rs, initial, TrajectoryOptions::default(), cancel)?;
+    let lyapunov = match t.motion {
+        // The exact exponent of a periodic orbit: p more periods with the tangent.
+        Motion::Periodic { period } => {
+            let poll = || cancel.is_cancelled();
+            let m = monodromy(
+                &eq,
+                &rs.solver,
+                t.final_state,
+                u64::from(period),
+                &RunLimits::default(),
+                &poll,
+            );
+            if cancel.is_cancelled() {
+                return Err(cancel.error());
+            }
+            m.and_then(|m| {
+                t.stats += m.stats;
+                m.lyapunov_exponent()
+            })
+        }
+        Motion::Unbounded => None,
+        _ => t.lyapunov_exponent,
+    };
+    Ok(Node { t, lyapunov })
+}
+
+/// Runs a parameter map, handing each finished row to `on_row` in order; rows are kept in
+/// the result when `keep_rows`.
+pub fn parameter_map(
+    spec: &ParameterMapSpec,
+    limits: &Limits,
+    pool: &rayon::ThreadPool,
+    cancel: &Cancel,
+    counters: &WorkCounters,
+    keep_rows: bool,
+    mut on_row: impl FnMut(&ParameterMapRow) -> ControlFlow<()> + Send,
+) -> Result<ParameterMapResult, JobError> {
+    let base = spec.prepare(limits)?;
+    let started = Instant::now();
+    let xs = spec.x_parameter.values();
+    let ys = spec.y_parameter.values();
+    let nx = xs.len();
+    let model_at = |i: usize, j: usize| spec.node_model(&base, xs[i], ys[j]).expect("validated");
+    let node = |i: usize, j: usize, initial: [f64; 2]| -> Result<Node, JobError> {
+        if cancel.is_cancelled() {
+            return Err(cancel.error());
+        }
+        let m = model_at(i, j);
+        let rs = spec.effective_run_settings(&m);
+        let n = run_node(&m, &rs, initial, cancel)?;
+        counters.add(1, n.t.periods(&rs));
+        Ok(n)
+    };
+    let mut rows = Vec::new();
+    let mut motions = MotionCounts::default();
+    let mut impacts = ImpactCounts::default();
+    let mut solver = SolverStats::default();
+    let mut finish_row = |j: usize, nodes: Vec<Node>| -> ControlFlow<()> {
+        let mut row = ParameterMapRow {
+            index: j as u64,
+            y_value: ys[j],
+            motion: Vec::with_capacity(nx),
+            period: Vec::with_capacity(nx),
+            impact: Vec::with_capacity(nx),
+            lyapunov_exponent: Vec::with_capacity(nx),
+            x_min: Vec::with_capacity(nx),
+            x_max: Vec::with_capacity(nx),
+            transient_periods_used: Vec::with_capacity(nx),
+        };
+        for n in nodes {
+            solver += n.t.stats;
+            impacts.add(n.t.impact);
+            match n.t.motion {
+                Motion::Periodic { .. } => motions.periodic += 1,
+                Motion::Chaotic => motions.chaotic += 1,
+                Motion::Aperiodic => motions.aperiodic += 1,
+                Motion::Unbounded => motions.unbounded += 1,
+            }
+            row.motion.push(n.t.motion);
+            row.period.push(match n.t.motion {
+                Motion::Periodic { period } => Some(period),
+                _ => None,
+            });
+            row.impact.push(n.t.impact);
+            row.lyapunov_exponent.push(n.lyapunov);
+            row.x_min.push(n.t.x_min);
+            row.x_max.push(n.t.x_max);
+            row.transient_periods_used.push(n.t.transient_periods_used);
+        }
+        let flow = on_row(&row);
+        if keep_rows {
+            rows.push(row);
+        }
+        flow
+    };
+    if spec.continuation {
+        // One task per row: the nodes of a row depend on each other.
+        for_each_ordered(
+            pool,
+            ys.len(),
+            cancel,
+            |j| {
+                let mut state = spec.initial;
+                let mut out = Vec::with_capacity(nx);
+                for i in 0..nx {
+                    let n = node(i, j, state)?;
+                    state = if n.t.motion == Motion::Unbounded {
+                        spec.initial
+                    } else {
+                        n.t.final_state
+                    };
+                    out.push(n);
+                }
+                Ok(out)
+            },
+            &mut finish_row,
+        )?;
+    } else {
+        let mut current = Vec::with_capacity(nx);
+        for_each_ordered(
+            pool,
+            nx * ys.len(),
+            cancel,
+            |k| node(k % nx, k / nx, spec.initial),
+            |k, n| {
+                current.push(n);
+                if current.len() == nx {
+                    let nodes = std::mem::replace(&mut current, Vec::with_capacity(nx));
+                    return finish_row(k / nx, nodes);
+                }
+                ControlFlow::Continue(())
+            },
+        )?;
+    }
+    Ok(ParameterMapResult {
+        x_parameter: spec.x_parameter.parameter,
+        y_parameter: spec.y_parameter.parameter,
+        rows,
+        summary: ParameterMapSummary {
+            x_values: xs.clone(),
+            y_values: ys.clone(),
+            motions,
+            impacts,
+            stats: ParameterMapStats {
+                trajectories: (nx * ys.len()) as u64,
+                solver,
+                elapsed_ms: started.elapsed().as_secs_f64() * 1e3,
+            },
+        },
+    })
+}
