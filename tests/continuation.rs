@@ -103,6 +103,8 @@ fn brute_force(model: &GearPair, initial: [f64; 2], transient: u64) -> (Motion, 
         max_period: 32,
         period_tolerance: 1e-6,
         solver: exact(),
+        // A plain run of that transient: no extension by the converged-label rule.
+        max_transient_periods: transient,
     };
     let t = run_trajectory(
         &model.equation(),

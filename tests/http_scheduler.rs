@@ -352,7 +352,12 @@ async fn metrics_count_tasks_work_and_request_latency_by_route() {
         3.0
     );
     assert_eq!(metric(&m, "geardyn_trajectories_total"), 3.0);
-    assert_eq!(metric(&m, "geardyn_periods_total"), 3.0 * 66.0);
+    // 66 periods each at least (more when the converged-label rule extends a run), the
+    // same count as /healthz reports.
+    let periods = metric(&m, "geardyn_periods_total");
+    assert!(periods >= 3.0 * 66.0, "{periods}");
+    let health = server.get_json("/healthz").await;
+    assert_eq!(health["work"]["periods"].as_f64().unwrap(), periods);
     // One task each (the simulation); a non-periodic run would add none.
     assert!(metric(&m, "geardyn_tasks_completed_total") >= 3.0);
     assert_eq!(metric(&m, "geardyn_jobs_running"), 0.0);

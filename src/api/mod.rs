@@ -6,6 +6,7 @@
 //! `dashboard`); each registers
 //! its handlers with utoipa-axum so that the OpenAPI document comes from the same code.
 
+mod attractors;
 pub mod auth;
 mod continuations;
 mod dashboard;
@@ -18,6 +19,7 @@ mod mesh_stiffness;
 mod metrics;
 pub mod ndjson;
 pub mod negotiate;
+mod parameter_maps;
 mod pipeline;
 mod principal;
 pub mod security_headers;
@@ -30,6 +32,7 @@ pub use error::{ApiError, Problem, StreamError, PROBLEM_JSON};
 pub use health::{Health, ServiceStatus, WorkTotals};
 pub use impact_maps::ImpactMapLine;
 pub use json::{parse as parse_json, ApiJson};
+pub use parameter_maps::ParameterMapLine;
 pub use principal::Principal;
 pub use state::{AppState, Config, TestHooks};
 pub use sweeps::SweepLine;
@@ -61,6 +64,8 @@ impact maps. Errors are `application/problem+json` (RFC 9457)."
         (name = "sweeps", description = "Bifurcation sweeps, streamed as NDJSON"),
         (name = "continuations", description = "Numerical continuation of periodic orbits and their bifurcations, streamed as NDJSON"),
         (name = "impact-maps", description = "Impact states over a grid of initial states"),
+        (name = "attractors", description = "Every attractor from many initial states, with basin fractions"),
+        (name = "parameter-maps", description = "Motion over a grid of two parameters"),
         (name = "mesh-stiffness", description = "Mesh stiffness from gear geometry"),
         (name = "service", description = "Health and this document")
     )
@@ -74,6 +79,8 @@ fn api_router() -> OpenApiRouter<AppState> {
         .merge(sweeps::router())
         .merge(continuations::router())
         .merge(impact_maps::router())
+        .merge(attractors::router())
+        .merge(parameter_maps::router())
         .merge(mesh_stiffness::router())
         .merge(health::router())
         .merge(metrics::router())

@@ -18,13 +18,17 @@ use super::negotiate::{negotiate, Format};
 use super::pipeline;
 use super::state::{AppState, Estimate};
 use crate::analysis::ImpactState;
-use crate::jobs::{self, SweepPoint, SweepSpec, SweepSummary};
+use crate::jobs::{
+    self, AttractorSweepPoint, AttractorSweepSummary, SweepPoint, SweepSpec, SweepSummary,
+};
 
 pub fn router() -> OpenApiRouter<AppState> {
     OpenApiRouter::new().routes(routes!(create_sweep))
 }
 
-/// One line of a sweep stream (the schema of each line; the stream itself is NDJSON).
+/// One line of a sweep stream (the schema of each line; the stream itself is NDJSON). A
+/// plain sweep streams `point` lines and ends with `done`; a sweep with `attractors` streams
+/// `attractors` lines and ends with `summary`.
 #[derive(Serialize, ToSchema)]
 #[serde(tag = "type", rename_all = "snake_case")]
 #[allow(dead_code)]
@@ -33,6 +37,11 @@ pub enum SweepLine {
     Point(SweepPoint),
     /// The last line of a sweep that completed.
     Done(SweepSummary),
+    /// With `attractors`: the attractors at one parameter value, with persistent ids, born
+    /// and lost.
+    Attractors(AttractorSweepPoint),
+    /// With `attractors`: the last line of a sweep that completed.
+    Summary(AttractorSweepSummary),
     /// The last line of a sweep that failed midway (time limit, shutdown, integration).
     Error(StreamError),
 }
@@ -44,7 +53,10 @@ pub enum SweepLine {
 /// fails midway ends with an `error` line instead. Points are computed in parallel (or in
 /// sequence with `continuation: true`); the numbers do not depend on the thread count.
 /// Invalid requests are answered before streaming starts, with a problem document.
-/// Disconnecting stops the computation.
+/// Disconnecting stops the computation. With `attractors`, each value's line is an
+/// `attractors` line instead (every attractor with a persistent id and its basin fraction,
+/// plus the ids born and lost), and the SVG shows stacked basin fractions and the
+/// bifurcation diagram coloured by attractor id.
 #[utoipa::path(
     post,
     path = "/v1/sweeps",
@@ -71,6 +83,9 @@ async fn create_sweep(
 ) -> Result<Response, ApiError> {
     spec.validate(&state.config().limits)?;
     let format = negotiate(&headers, &[Format::Ndjson, Format::Svg]);
+    if let Some(options) = spec.attractors.clone() {
+        return attractor_sweep(&state, spec, options, format).await;
+    }
     let hooks = state.config().test_hooks.clone();
     let panic_at = move |p: &SweepPoint| {
         if hooks.panic_at_sweep_index == Some(p.index) {
@@ -110,6 +125,60 @@ async fn create_sweep(
                 panic_at(&p);
                 lines.send("point", &p)
             })
+        },
+    )
+    .await
+}
+
+/// A sweep with attractors: NDJSON `attractors` lines, or the figure.
+async fn attractor_sweep(
+    state: &AppState,
+    spec: SweepSpec,
+    options: jobs::AttractorOptions,
+    format: Format,
+) -> Result<Response, ApiError> {
+    let estimate = Estimate {
+        work: spec.work(),
+        memory_bytes: spec.total_points().saturating_mul(16 * 1024),
+    };
+    if format == Format::Svg {
+        return pipeline::svg(state, "sweep", estimate, move |ctx| {
+            let mut points = Vec::new();
+            jobs::attractor_sweep(
+                &spec,
+                &options,
+                ctx.limits,
+                ctx.pool,
+                ctx.cancel,
+                ctx.counters,
+                |p| {
+                    points.push(p);
+                    ControlFlow::Continue(())
+                },
+            )?;
+            Ok(super::attractors::sweep_figure(
+                &figures::parameter_name(spec.parameter),
+                &points,
+            ))
+        })
+        .await;
+    }
+    pipeline::stream(
+        state,
+        "sweep",
+        estimate,
+        "summary",
+        |_| Ok(()),
+        move |ctx, (), lines| {
+            jobs::attractor_sweep(
+                &spec,
+                &options,
+                ctx.limits,
+                ctx.pool,
+                ctx.cancel,
+                ctx.counters,
+                |p| lines.send("attractors", &p),
+            )
         },
     )
     .await
@@ -218,6 +287,7 @@ mod tests {
             x_max: None,
             poincare: xs,
             lyapunov_exponent: None,
+            transient_periods_used: 0,
             final_state: [0.0, 0.0],
             stats: SolverStats::default(),
         }

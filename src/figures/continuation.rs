@@ -3,7 +3,7 @@
 //! unstable parts dashed, bifurcations marked and labelled; and two-parameter curves.
 
 use super::{
-    axis_range, parameter_symbol, plottable, render, tick_label, width, FONT, GRID, OKABE_ITO,
+    axis_range, parameter_symbol, plottable, render, tick_label, width, FONT, GRID, PALETTE,
 };
 use plotters::prelude::*;
 
@@ -63,7 +63,7 @@ pub fn continuation_svg(
             .label_style((FONT, 13))
             .draw()?;
         for b in branches {
-            let colour = OKABE_ITO[(b.period.max(1).trailing_zeros() as usize) % OKABE_ITO.len()];
+            let colour = PALETTE[(b.period.max(1).trailing_zeros() as usize) % PALETTE.len()];
             let n = b.values.len().min(b.x.len()).min(b.stable.len());
             for i in 1..n {
                 let stable = b.stable[i - 1] && b.stable[i];
@@ -143,7 +143,7 @@ pub fn curves_svg(
                 .filter(|p| plottable(p[0]) && plottable(p[1]))
                 .map(|p| (p[0], p[1]))
                 .collect();
-            chart.draw_series(LineSeries::new(pts, OKABE_ITO[0].stroke_width(2)))?;
+            chart.draw_series(LineSeries::new(pts, PALETTE[0].stroke_width(2)))?;
         }
         draw_markers(&mut chart, markers)
     })

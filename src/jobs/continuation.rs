@@ -136,10 +136,11 @@ impl ContinuationSpec {
             max_period: self.max_period,
             period_tolerance: 1e-7,
             solver: self.solver,
+            // The start run is long already; no extension (converged labels) on top.
+            max_transient_periods: START_TRANSIENT_PERIODS,
         }
     }
 
-    /// Checks the request (no physics: cheap enough for the async side).
     /// Periods integrated per continuation point at most (an estimate).
     fn work_per_point(&self) -> u64 {
         EVALUATIONS_PER_POINT
@@ -154,6 +155,7 @@ impl ContinuationSpec {
             .saturating_add(START_TRANSIENT_PERIODS + START_RECORD_PERIODS)
     }
 
+    /// Checks the request (no physics: cheap enough for the async side).
     pub fn validate(&self, limits: &Limits) -> Result<(), JobError> {
         self.prepare(limits).map(|_| ())
     }

@@ -2,17 +2,27 @@
 //! points on a rayon pool the caller owns; results are emitted in index order and do not
 //! depend on the number of threads. Knows nothing of HTTP.
 
+pub mod attractors;
 pub mod continuation;
 pub mod impact_map;
+pub mod parameter_map;
 mod run_settings;
 pub mod scheduler;
 pub mod simulation;
 pub mod sweep;
 
+pub use attractors::{
+    attractor_sweep, attractors, AttractorMethod, AttractorOptions, AttractorSpec,
+    AttractorSweepPoint, AttractorSweepSummary, AttractorsResult, FoundAttractor,
+};
 pub use continuation::{continuation, ContinuationSpec, ContinuationSummary, CurveSpec};
 pub use impact_map::{
     impact_map, Attractor, ImpactCounts, ImpactMapMethod, ImpactMapResult, ImpactMapRow,
     ImpactMapSpec, ImpactMapStats, ImpactWindow,
+};
+pub use parameter_map::{
+    parameter_map, MapAxis, MapFigure, ParameterMapResult, ParameterMapRow, ParameterMapSpec,
+    ParameterMapSummary,
 };
 pub use run_settings::RunSettings;
 pub use scheduler::{for_each_ordered, for_each_ordered_in_chunks, run_task};
