@@ -15,6 +15,7 @@ pub mod figures;
 pub mod jobs;
 pub mod model;
 pub mod solve;
+pub mod store;
 
 pub use api::{AppState, Config};
 
