@@ -50,6 +50,15 @@ struct Cli {
     /// Largest number of time-series samples in a simulation (422 over it).
     #[arg(long, env = "GEARDYN_MAX_SAMPLES", default_value_t = Limits::default().max_samples)]
     max_samples: u64,
+    /// Directory of the job store and the result cache (created if missing).
+    #[arg(long, env = "GEARDYN_DATA_DIR", default_value = geardyn::store::DEFAULT_DATA_DIR)]
+    data_dir: std::path::PathBuf,
+    /// Size bound of the result cache, bytes (least recently used entries go first); 0 = no cache.
+    #[arg(long, env = "GEARDYN_CACHE_MAX_BYTES", default_value_t = geardyn::store::DEFAULT_CACHE_MAX_BYTES)]
+    cache_max_bytes: u64,
+    /// Cache entries unused and finished jobs older than this many days are removed; 0 = kept.
+    #[arg(long, env = "GEARDYN_RETENTION_DAYS", default_value_t = geardyn::store::DEFAULT_RETENTION_DAYS)]
+    retention_days: u64,
     #[command(subcommand)]
     command: Option<Command>,
 }
@@ -117,6 +126,24 @@ async fn serve(cli: Cli) -> Result<(), String> {
     let signal = shutdown_signal().map_err(|e| format!("cannot install signal handlers: {e}"))?;
     let state =
         AppState::new(config.clone()).map_err(|e| format!("cannot build the compute pool: {e}"))?;
+    let mut store_config = geardyn::store::StoreConfig::new(&cli.data_dir);
+    store_config.cache_max_bytes = cli.cache_max_bytes;
+    store_config.retention_days = cli.retention_days;
+    // A store that cannot be opened is reported here, loudly, and the service runs without
+    // it (the synchronous endpoints work, /v1/jobs answers 503 with the reason) rather than
+    // exiting into a restart loop.
+    match geardyn::store::Store::open(store_config).and_then(|store| state.attach_store(store)) {
+        Ok(resumed) => tracing::info!(
+            data_dir = %cli.data_dir.display(),
+            resumed,
+            "job store open"
+        ),
+        Err(e) => {
+            tracing::error!("the job store is unavailable: {e}");
+            eprintln!("geardyn: the job store is unavailable: {e}");
+            state.store_unavailable(e.to_string());
+        }
+    }
     let listener = tokio::net::TcpListener::bind(&cli.addr)
         .await
         .map_err(|e| format!("cannot listen on {}: {e}", cli.addr))?;
@@ -143,6 +170,8 @@ async fn serve(cli: Cli) -> Result<(), String> {
         })
         .await
         .map_err(|e| format!("server error: {e}"))?;
+    // Background jobs stop at their next task boundary and are stored as queued.
+    state.drain_jobs(Duration::from_secs(30)).await;
     tracing::info!("stopped");
     Ok(())
 }

@@ -11,6 +11,7 @@ mod error;
 mod figures;
 mod health;
 mod impact_maps;
+mod jobs;
 mod json;
 mod mesh_stiffness;
 pub mod ndjson;
@@ -23,6 +24,7 @@ mod sweeps;
 pub use error::{ApiError, Problem, StreamError, PROBLEM_JSON};
 pub use health::{Health, ServiceStatus, WorkTotals};
 pub use impact_maps::ImpactMapLine;
+pub use jobs::{JobDocument, JobKind, JobList, JobProgress, JobSubmission};
 pub use json::{parse as parse_json, ApiJson};
 pub use principal::Principal;
 pub use state::{AppState, Config};
@@ -54,6 +56,7 @@ impact maps. Errors are `application/problem+json` (RFC 9457)."
         (name = "sweeps", description = "Bifurcation sweeps, streamed as NDJSON"),
         (name = "impact-maps", description = "Impact states over a grid of initial states"),
         (name = "mesh-stiffness", description = "Mesh stiffness from gear geometry"),
+        (name = "jobs", description = "Jobs that outlive their request: stored, resumed after a restart, read back later"),
         (name = "service", description = "Health and this document")
     )
 )]
@@ -66,6 +69,7 @@ fn api_router() -> OpenApiRouter<AppState> {
         .merge(sweeps::router())
         .merge(impact_maps::router())
         .merge(mesh_stiffness::router())
+        .merge(jobs::router())
         .merge(health::router())
         .merge(dashboard::router())
 }
@@ -81,6 +85,11 @@ pub fn router(state: AppState) -> Router {
     let body_limit = state.config().max_body_bytes;
     routes
         .fallback(not_found)
+        // Inside the body limit: it reads the (limited) body to find a cached result.
+        .layer(middleware::from_fn_with_state(
+            state.clone(),
+            jobs::result_cache,
+        ))
         .with_state(state.clone())
         // Layers: the first listed is the outermost.
         .layer(

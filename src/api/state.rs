@@ -61,6 +61,8 @@ struct Inner {
     shutting_down: AtomicBool,
     started: Instant,
     openapi_json: OnceLock<Bytes>,
+    /// The job store and its dispatcher once attached, or why the store could not be opened.
+    job_service: OnceLock<Result<Arc<super::jobs::JobService>, String>>,
 }
 
 impl AppState {
@@ -84,6 +86,7 @@ impl AppState {
                 shutting_down: AtomicBool::new(false),
                 started: Instant::now(),
                 openapi_json: OnceLock::new(),
+                job_service: OnceLock::new(),
             }),
         })
     }
@@ -109,6 +112,48 @@ impl AppState {
             .lock()
             .unwrap_or_else(|e| e.into_inner())
             .len()
+    }
+
+    /// Attaches the job store: asynchronous jobs (`/v1/jobs`) and the result cache are
+    /// served from it, and the jobs a previous run left queued or running are queued again
+    /// (their number is returned). Call once, on the async runtime.
+    pub fn attach_store(
+        &self,
+        store: crate::store::Store,
+    ) -> Result<usize, crate::store::StoreError> {
+        let service = super::jobs::JobService::new(store);
+        let resumed = super::jobs::start(self, &service)?;
+        let _ = self.inner.job_service.set(Ok(service));
+        Ok(resumed)
+    }
+
+    /// Records that the store could not be opened: `/v1/jobs` then answers 503 with `why`.
+    pub fn store_unavailable(&self, why: String) {
+        let _ = self.inner.job_service.set(Err(why));
+    }
+
+    pub(crate) fn job_service(&self) -> Option<&Arc<super::jobs::JobService>> {
+        self.inner.job_service.get().and_then(|r| r.as_ref().ok())
+    }
+
+    /// Why there is no job store, if one was tried and failed.
+    pub(crate) fn store_error(&self) -> Option<&str> {
+        self.inner
+            .job_service
+            .get()
+            .and_then(|r| r.as_ref().err().map(String::as_str))
+    }
+
+    /// Waits (up to `limit`) until no admitted job is left, then until the store has
+    /// committed everything: after a shutdown, so that stopped jobs are stored as queued.
+    pub async fn drain_jobs(&self, limit: std::time::Duration) {
+        let until = Instant::now() + limit;
+        while self.running_jobs() > 0 && Instant::now() < until {
+            tokio::time::sleep(std::time::Duration::from_millis(20)).await;
+        }
+        if let Some(service) = self.job_service() {
+            let _ = service.store().flush().done().await;
+        }
     }
 
     pub fn uptime_s(&self) -> f64 {

@@ -155,6 +155,8 @@ pub struct NewJob {
     /// The result lines, when they are known already (a cache hit): the job is stored as
     /// succeeded with these lines and never runs.
     pub completed: Option<Vec<Bytes>>,
+    /// Renderings of a completed job's result, by media type (see `put_output`).
+    pub outputs: Vec<(String, Bytes)>,
 }
 
 /// An `Idempotency-Key` and the hash of the body it came with.
@@ -438,6 +440,19 @@ impl Store {
         )
     }
 
+    /// Stores a rendering of a job's result (a JSON document, a figure) under its media type,
+    /// kept as long as the job.
+    pub fn put_output(&self, id: &str, content_type: &str, body: Bytes) -> Pending<()> {
+        self.send_acked(
+            Op::PutOutput {
+                id: id.to_string(),
+                content_type: content_type.to_string(),
+                body,
+            },
+            unit,
+        )
+    }
+
     /// Puts a running job back in the queue (shutdown at a task boundary): the next start
     /// resumes it after its last stored task.
     pub fn requeue_job(&self, id: &str) -> Pending<()> {
@@ -617,6 +632,18 @@ impl Store {
             ))?
             .query_map([], job_from_row)?
             .collect()
+        })
+    }
+
+    /// A rendering stored with `put_output` (or with a job created from cached results).
+    pub fn output(&self, id: &str, content_type: &str) -> Result<Option<Bytes>, StoreError> {
+        self.read(|c| {
+            c.prepare_cached(
+                "SELECT body FROM job_outputs WHERE job_id = ?1 AND content_type = ?2",
+            )?
+            .query_row([id, content_type], |r| r.get::<_, Vec<u8>>(0))
+            .optional()
+            .map(|b| b.map(Bytes::from))
         })
     }
 

@@ -49,6 +49,12 @@ CREATE TABLE job_lines (
     line BLOB NOT NULL,
     PRIMARY KEY (job_id, idx)
 ) WITHOUT ROWID;
+CREATE TABLE job_outputs (
+    job_id TEXT NOT NULL REFERENCES jobs (id) ON DELETE CASCADE,
+    content_type TEXT NOT NULL,
+    body BLOB NOT NULL,
+    PRIMARY KEY (job_id, content_type)
+) WITHOUT ROWID;
 CREATE TABLE cache (
     key TEXT NOT NULL,
     content_type TEXT NOT NULL,

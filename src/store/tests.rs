@@ -24,6 +24,7 @@ fn new_job(owner: &str, points: u64) -> NewJob {
         total: points,
         idempotency: None,
         completed: None,
+        outputs: Vec::new(),
     }
 }
 
@@ -422,11 +423,41 @@ fn a_job_from_cached_lines_is_stored_succeeded() {
     let lines: Vec<Bytes> = (0..4).map(|t| line("cached", t, 0)).collect();
     let mut job = new_job("a", 3);
     job.completed = Some(lines.clone());
+    job.outputs = vec![("image/svg+xml".into(), Bytes::from_static(b"<svg/>"))];
     let j = create(&store, job);
     assert_eq!(j.status, JobStatus::Succeeded);
     assert_eq!((j.done, j.total), (3, 3));
     assert_eq!(j.finished_at.as_deref(), Some(j.created_at.as_str()));
     assert_eq!(store.lines(&j.id, 0, 10).unwrap(), lines);
+    assert_eq!(
+        store.output(&j.id, "image/svg+xml").unwrap(),
+        Some(Bytes::from_static(b"<svg/>"))
+    );
+    assert_eq!(store.output(&j.id, "application/json").unwrap(), None);
+}
+
+#[test]
+fn outputs_are_kept_with_their_job_and_deleted_with_it() {
+    let tmp = tempfile::tempdir().unwrap();
+    let store = open(tmp.path());
+    let job = create(&store, new_job("a", 1));
+    let doc = Bytes::from_static(b"{\"x0\":[0]}");
+    store
+        .put_output(&job.id, "application/json", doc.clone())
+        .wait()
+        .unwrap();
+    assert_eq!(
+        store.output(&job.id, "application/json").unwrap(),
+        Some(doc)
+    );
+    // An output for a job that does not exist is not stored.
+    store
+        .put_output("gone", "application/json", Bytes::from_static(b"{}"))
+        .wait()
+        .unwrap();
+    assert_eq!(store.output("gone", "application/json").unwrap(), None);
+    assert!(store.delete_job(&job.id).wait().unwrap());
+    assert_eq!(store.output(&job.id, "application/json").unwrap(), None);
 }
 
 #[test]

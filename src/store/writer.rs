@@ -39,6 +39,11 @@ pub(super) enum Op {
         outcome: Outcome,
         at: Timestamp,
     },
+    PutOutput {
+        id: String,
+        content_type: String,
+        body: Bytes,
+    },
     Requeue {
         id: String,
     },
@@ -89,6 +94,7 @@ impl Op {
             Op::Start { id, .. }
             | Op::AppendTask { id, .. }
             | Op::Finish { id, .. }
+            | Op::PutOutput { id, .. }
             | Op::Requeue { id }
             | Op::Cancel { id, .. }
             | Op::Delete { id } => Some(id),
@@ -354,6 +360,18 @@ fn apply(
             .execute(params![id, status.as_str(), error, at.to_rfc3339()])?;
             Ok(Reply::Unit)
         }
+        Op::PutOutput {
+            id,
+            content_type,
+            body,
+        } => {
+            tx.prepare_cached(
+                "INSERT OR REPLACE INTO job_outputs (job_id, content_type, body)
+                 SELECT ?1, ?2, ?3 WHERE EXISTS (SELECT 1 FROM jobs WHERE id = ?1)",
+            )?
+            .execute(params![id, content_type, body.as_ref()])?;
+            Ok(Reply::Unit)
+        }
         Op::Requeue { id } => {
             poisoned.remove(id);
             requeue(tx, id)?;
@@ -489,6 +507,13 @@ fn create_job(tx: &Transaction<'_>, row: &NewJobRow) -> Result<Reply, OpError> {
             insert.execute(params![row.id, i as i64, line.as_ref()])?;
         }
     }
+    let mut output = tx.prepare_cached(
+        "INSERT OR REPLACE INTO job_outputs (job_id, content_type, body) VALUES (?1, ?2, ?3)",
+    )?;
+    for (content_type, body) in &job.outputs {
+        output.execute(params![row.id, content_type, body.as_ref()])?;
+    }
+    drop(output);
     let record = read_job(tx, &row.id)?.ok_or(rusqlite::Error::QueryReturnedNoRows)?;
     Ok(Reply::Created(Box::new(Created::New(record))))
 }

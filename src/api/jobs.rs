@@ -1,0 +1,1254 @@
+//! Jobs that outlive their request: `POST /v1/jobs` stores a job and answers 202 at once, a
+//! background dispatcher runs it, its output lines go to the store as they are computed,
+//! and `GET /v1/jobs/{id}/result` reads them back (following a running job like `tail -f`).
+//! Also the result cache in front of the synchronous endpoints (`result_cache`).
+//!
+//! No physics here: the job kinds' own functions in `jobs` compute, this file stores their
+//! lines and renderings.
+
+use std::collections::HashMap;
+use std::convert::Infallible;
+use std::ops::ControlFlow;
+use std::sync::{Arc, Mutex};
+use std::time::Duration;
+
+use axum::body::Body;
+use axum::extract::{Path, Query, Request, State};
+use axum::http::{header, HeaderMap, HeaderValue, Method, StatusCode};
+use axum::middleware::Next;
+use axum::response::{IntoResponse, Response};
+use bytes::{BufMut, Bytes, BytesMut};
+use futures_util::StreamExt;
+use serde::{Deserialize, Serialize};
+use tokio::sync::{mpsc, Semaphore};
+use utoipa::{IntoParams, ToSchema};
+use utoipa_axum::router::OpenApiRouter;
+use utoipa_axum::routes;
+
+use super::error::{ApiError, Problem, StreamError, PROBLEM_JSON};
+use super::figures;
+use super::json::parse;
+use super::ndjson::{self, NDJSON};
+use super::negotiate::{negotiate, Format};
+use super::principal::Principal;
+use super::state::{AppState, JobContext};
+use crate::jobs::{self, ImpactMapSpec, JobError, SimulationSpec, SweepSpec};
+use crate::model::FieldProblem;
+use crate::store::{
+    CanonicalRequest, Created, Idempotency, JobRecord, JobStatus, NewJob, Outcome, Store,
+    StoreError,
+};
+
+pub fn router() -> OpenApiRouter<AppState> {
+    OpenApiRouter::new()
+        .routes(routes!(create_job, list_jobs))
+        .routes(routes!(get_job, delete_job))
+        .routes(routes!(get_job_result))
+}
+
+/// Lines read from the store at once when streaming a result.
+const READ_BATCH: usize = 512;
+/// How often a stream following a job that makes no progress checks for a shutdown.
+const SHUTDOWN_CHECK: Duration = Duration::from_millis(500);
+/// Jobs listed per page unless `limit` says otherwise, and the most a page holds.
+const DEFAULT_PAGE: usize = 20;
+const MAX_PAGE: usize = 100;
+/// Longest `Idempotency-Key` taken.
+const MAX_IDEMPOTENCY_KEY: usize = 255;
+/// What a client may assume of a result: it may keep it, and must revalidate with its
+/// ETag (cheap: a 304 without computing) before reusing it.
+const CACHE_CONTROL: &str = "private, no-cache";
+
+// ---- kinds ----
+
+/// What a job computes: the synchronous endpoint whose body `spec` is.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize, Deserialize, ToSchema)]
+#[serde(rename_all = "kebab-case")]
+pub enum JobKind {
+    /// `POST /v1/simulations`
+    Simulation,
+    /// `POST /v1/sweeps`
+    Sweep,
+    /// `POST /v1/impact-maps`
+    ImpactMap,
+}
+
+impl JobKind {
+    pub fn as_str(self) -> &'static str {
+        match self {
+            JobKind::Simulation => "simulation",
+            JobKind::Sweep => "sweep",
+            JobKind::ImpactMap => "impact-map",
+        }
+    }
+
+    fn parse(s: &str) -> Option<JobKind> {
+        [JobKind::Simulation, JobKind::Sweep, JobKind::ImpactMap]
+            .into_iter()
+            .find(|k| k.as_str() == s)
+    }
+
+    /// The representations of a finished job's result, the default first.
+    fn formats(self) -> &'static [Format] {
+        match self {
+            // The figure of a simulation needs a time series computed for it (the
+            // synchronous endpoint asks for one), so a job offers the document only.
+            JobKind::Simulation => &[Format::Json],
+            JobKind::Sweep => &[Format::Ndjson, Format::Svg],
+            JobKind::ImpactMap => &[Format::Json, Format::Ndjson, Format::Svg],
+        }
+    }
+
+    /// The media type of the job's stored lines when served whole (for the cache).
+    fn lines_format(self) -> Format {
+        match self {
+            JobKind::Simulation => Format::Json,
+            JobKind::Sweep | JobKind::ImpactMap => Format::Ndjson,
+        }
+    }
+}
+
+/// A validated spec of one kind.
+enum Spec {
+    Simulation(SimulationSpec),
+    Sweep(SweepSpec),
+    ImpactMap(ImpactMapSpec),
+}
+
+impl Spec {
+    /// Parses and validates `value` as the synchronous endpoint of `kind` does; the fields
+    /// of the problems are prefixed with `prefix` (`spec.` in a job submission).
+    fn parse(
+        kind: JobKind,
+        bytes: &[u8],
+        prefix: &str,
+        limits: &jobs::Limits,
+    ) -> Result<Spec, ApiError> {
+        let spec = match kind {
+            JobKind::Simulation => parse::<SimulationSpec>(bytes).map(Spec::Simulation),
+            JobKind::Sweep => parse::<SweepSpec>(bytes).map(Spec::Sweep),
+            JobKind::ImpactMap => parse::<ImpactMapSpec>(bytes).map(Spec::ImpactMap),
+        }
+        .map_err(|e| prefixed(e, prefix))?;
+        let checked = match &spec {
+            Spec::Simulation(s) => s.validate(limits),
+            Spec::Sweep(s) => s.validate(limits),
+            Spec::ImpactMap(s) => s.validate(limits),
+        };
+        checked.map_err(|e| prefixed(ApiError::from(e), prefix))?;
+        Ok(spec)
+    }
+
+    fn kind(&self) -> JobKind {
+        match self {
+            Spec::Simulation(_) => JobKind::Simulation,
+            Spec::Sweep(_) => JobKind::Sweep,
+            Spec::ImpactMap(_) => JobKind::ImpactMap,
+        }
+    }
+
+    fn canonical(&self) -> Result<CanonicalRequest, ApiError> {
+        let kind = self.kind().as_str();
+        match self {
+            Spec::Simulation(s) => CanonicalRequest::new(kind, s),
+            Spec::Sweep(s) => CanonicalRequest::new(kind, s),
+            Spec::ImpactMap(s) => CanonicalRequest::new(kind, s),
+        }
+        .map_err(|e| ApiError::Internal(format!("the request does not serialize: {e}")))
+    }
+
+    /// Tasks of the job (its progress total): points, rows, or one trajectory.
+    fn tasks(&self) -> u64 {
+        match self {
+            Spec::Simulation(_) => 1,
+            Spec::Sweep(s) => s.total_points(),
+            Spec::ImpactMap(s) => s.grid[1],
+        }
+    }
+}
+
+/// Field paths of a problem moved under `prefix` (`points` → `spec.points`).
+fn prefixed(e: ApiError, prefix: &str) -> ApiError {
+    if prefix.is_empty() {
+        return e;
+    }
+    let under = |f: String| {
+        if f == "." || f.is_empty() {
+            prefix.trim_end_matches('.').to_string()
+        } else {
+            format!("{prefix}{f}")
+        }
+    };
+    match e {
+        ApiError::Invalid(errors) => ApiError::Invalid(
+            errors
+                .into_iter()
+                .map(|p| FieldProblem {
+                    field: under(p.field),
+                    message: p.message,
+                })
+                .collect(),
+        ),
+        ApiError::OverLimit { field, detail } => ApiError::OverLimit {
+            field: under(field),
+            detail,
+        },
+        e => e,
+    }
+}
+
+// ---- documents ----
+
+/// A job submission.
+#[derive(Debug, Deserialize, ToSchema)]
+#[serde(deny_unknown_fields)]
+pub struct JobSubmission {
+    /// What to compute.
+    pub kind: JobKind,
+    /// The body the synchronous endpoint of `kind` takes (`POST /v1/sweeps` for `sweep`,
+    /// …), validated the same way.
+    #[schema(value_type = Object)]
+    pub spec: serde_json::Value,
+}
+
+/// Tasks done of the job's total (sweep points, impact-map rows, one simulation).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, ToSchema)]
+pub struct JobProgress {
+    pub done: u64,
+    pub total: u64,
+}
+
+/// A job.
+#[derive(Debug, Clone, PartialEq, Serialize, ToSchema)]
+pub struct JobDocument {
+    /// Unguessable (UUID v4).
+    pub id: String,
+    pub kind: JobKind,
+    pub status: JobStatus,
+    pub progress: JobProgress,
+    /// RFC 3339, UTC.
+    pub created_at: String,
+    /// When it first started running (`null` while queued).
+    pub started_at: Option<String>,
+    /// When it succeeded, failed or was cancelled.
+    pub finished_at: Option<String>,
+    /// Why it failed.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    #[schema(value_type = Option<Problem>)]
+    pub error: Option<serde_json::Value>,
+    /// Where its result is (`GET`; streams while the job runs).
+    pub result_url: String,
+}
+
+impl JobDocument {
+    fn of(j: &JobRecord) -> JobDocument {
+        JobDocument {
+            id: j.id.clone(),
+            kind: JobKind::parse(&j.kind).unwrap_or(JobKind::Sweep),
+            status: j.status,
+            progress: JobProgress {
+                done: j.done.min(j.total),
+                total: j.total,
+            },
+            created_at: j.created_at.clone(),
+            started_at: j.started_at.clone(),
+            finished_at: j.finished_at.clone(),
+            error: j
+                .error
+                .as_deref()
+                .and_then(|e| serde_json::from_str(e).ok()),
+            result_url: format!("/v1/jobs/{}/result", j.id),
+        }
+    }
+}
+
+/// A page of jobs, newest first.
+#[derive(Debug, Clone, PartialEq, Serialize, ToSchema)]
+pub struct JobList {
+    pub jobs: Vec<JobDocument>,
+    /// Pass as `cursor` for the next (older) page; absent on the last page.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub next_cursor: Option<String>,
+}
+
+#[derive(Debug, Deserialize, IntoParams)]
+#[into_params(parameter_in = Query)]
+pub struct ListQuery {
+    /// Jobs per page, 1 to 100 (default 20).
+    #[param(value_type = Option<u64>)]
+    pub limit: Option<String>,
+    /// The `next_cursor` of the previous page.
+    pub cursor: Option<String>,
+}
+
+#[derive(Debug, Deserialize, IntoParams)]
+#[into_params(parameter_in = Query)]
+pub struct ResultQuery {
+    /// NDJSON only: the first line to send (0-based), to resume a stream.
+    #[param(value_type = Option<u64>)]
+    pub from: Option<String>,
+}
+
+// ---- errors ----
+
+/// A store failure as a response: 503 for the storage itself (full disk, I/O, corrupt
+/// file), 422 for what the request did wrong.
+fn store_error(e: StoreError) -> Response {
+    match e {
+        StoreError::IdempotencyConflict { job_id } => ApiError::Invalid(vec![FieldProblem {
+            field: "Idempotency-Key".into(),
+            message: format!(
+                "was used before with a different request (job {job_id}); send the same body or use a new key"
+            ),
+        }])
+        .into_response(),
+        StoreError::InvalidCursor(c) => ApiError::Invalid(vec![FieldProblem {
+            field: "cursor".into(),
+            message: format!("{c:?} is not a cursor this service returned"),
+        }])
+        .into_response(),
+        e if e.is_unavailable() => {
+            tracing::error!("storage unavailable: {e}");
+            problem_response(
+                StatusCode::SERVICE_UNAVAILABLE,
+                "storage-unavailable",
+                "Storage unavailable",
+                format!("the job store cannot be used: {e}"),
+            )
+        }
+        e => ApiError::Internal(e.to_string()).into_response(),
+    }
+}
+
+fn problem_response(status: StatusCode, kind: &str, title: &str, detail: String) -> Response {
+    let problem = Problem {
+        kind: format!("urn:geardyn:problem:{kind}"),
+        title: title.into(),
+        status: status.as_u16(),
+        detail,
+        errors: vec![],
+    };
+    (
+        status,
+        [(header::CONTENT_TYPE, PROBLEM_JSON)],
+        serde_json::to_vec(&problem).unwrap_or_default(),
+    )
+        .into_response()
+}
+
+fn no_store(state: &AppState) -> Response {
+    problem_response(
+        StatusCode::SERVICE_UNAVAILABLE,
+        "storage-unavailable",
+        "Storage unavailable",
+        match state.store_error() {
+            Some(why) => format!("the job store could not be opened at start: {why}"),
+            None => "this service runs without a job store".into(),
+        },
+    )
+}
+
+fn job_not_found(id: &str) -> Response {
+    ApiError::NotFound {
+        method: "GET".into(),
+        path: format!("/v1/jobs/{id}"),
+    }
+    .into_response()
+}
+
+/// Runs a blocking store read off the async runtime.
+async fn blocking<T: Send + 'static>(
+    f: impl FnOnce() -> Result<T, StoreError> + Send + 'static,
+) -> Result<T, Response> {
+    match tokio::task::spawn_blocking(f).await {
+        Ok(r) => r.map_err(store_error),
+        Err(_) => {
+            Err(ApiError::Internal("a store read failed unexpectedly".into()).into_response())
+        }
+    }
+}
+
+/// The caller's job, or 404 (another principal's job is not found either).
+async fn owned_job(store: &Store, id: &str, who: &Principal) -> Result<JobRecord, Response> {
+    let (s, i) = (store.clone(), id.to_string());
+    match blocking(move || s.job(&i)).await? {
+        Some(j) if j.owner == who.name => Ok(j),
+        _ => Err(job_not_found(id)),
+    }
+}
+
+// ---- the service ----
+
+/// The jobs side of the service: the store, the queue of jobs to run and the cancel handles
+/// of those running.
+pub struct JobService {
+    store: Store,
+    queue: mpsc::UnboundedSender<String>,
+    queue_rx: Mutex<Option<mpsc::UnboundedReceiver<String>>>,
+    running: Mutex<HashMap<String, jobs::Cancel>>,
+}
+
+impl JobService {
+    pub fn new(store: Store) -> Arc<JobService> {
+        let (queue, rx) = mpsc::unbounded_channel();
+        Arc::new(JobService {
+            store,
+            queue,
+            queue_rx: Mutex::new(Some(rx)),
+            running: Mutex::new(HashMap::new()),
+        })
+    }
+
+    pub fn store(&self) -> &Store {
+        &self.store
+    }
+
+    fn running_cancel(&self, id: &str) -> Option<jobs::Cancel> {
+        self.running
+            .lock()
+            .unwrap_or_else(|e| e.into_inner())
+            .get(id)
+            .cloned()
+    }
+}
+
+/// Starts the dispatcher (on the current runtime) and queues the jobs a previous run left
+/// queued or running, oldest first: they resume after their last stored task. Called once,
+/// by `AppState::attach_store`.
+pub(crate) fn start(state: &AppState, service: &Arc<JobService>) -> Result<usize, StoreError> {
+    let unfinished = service.store.unfinished_jobs()?;
+    for j in &unfinished {
+        let _ = service.queue.send(j.id.clone());
+    }
+    let rx = service
+        .queue_rx
+        .lock()
+        .unwrap_or_else(|e| e.into_inner())
+        .take();
+    if let Some(rx) = rx {
+        tokio::spawn(dispatch(state.clone(), service.clone(), rx));
+    }
+    Ok(unfinished.len())
+}
+
+/// Runs queued jobs in order as capacity allows: at most half the job slots (at least one)
+/// go to background jobs, so synchronous requests always find one.
+async fn dispatch(
+    state: AppState,
+    service: Arc<JobService>,
+    mut queue: mpsc::UnboundedReceiver<String>,
+) {
+    let slots = Arc::new(Semaphore::new(
+        (state.config().max_concurrent_jobs / 2).max(1),
+    ));
+    while let Some(id) = queue.recv().await {
+        let Ok(slot) = slots.clone().acquire_owned().await else {
+            return;
+        };
+        let job = loop {
+            if state.is_shutting_down() {
+                // What is still queued stays queued in the store, for the next start.
+                return;
+            }
+            match state.admit() {
+                Ok(job) => break job,
+                Err(ApiError::Overloaded { .. }) => {
+                    tokio::time::sleep(Duration::from_millis(100)).await
+                }
+                Err(_) => return,
+            }
+        };
+        let (svc, st) = (service.clone(), state.clone());
+        let done = job.spawn(move |ctx| run_job(ctx, &st, &svc, &id));
+        tokio::spawn(async move {
+            let _ = done.await;
+            drop(slot);
+        });
+    }
+}
+
+/// What a job computed besides its lines: renderings by media type.
+struct Renderings(Vec<(&'static str, Bytes)>);
+
+/// One line as stored: the NDJSON object without its newline.
+fn stored_line(kind: &str, value: &impl Serialize) -> Bytes {
+    let mut line = ndjson::line(kind, value);
+    line.truncate(line.len().saturating_sub(1));
+    line
+}
+
+/// Runs one job on the compute pool: its lines go to the store as its tasks finish. A job
+/// that was running before a restart runs again from the start (the results are
+/// deterministic) and stores only the lines it did not store before.
+fn run_job(ctx: &JobContext<'_>, state: &AppState, service: &JobService, id: &str) {
+    let store = &service.store;
+    let record = match store.job(id) {
+        Ok(Some(j)) if !j.status.is_terminal() => j,
+        Ok(_) => return,
+        Err(e) => {
+            tracing::error!(job = id, "cannot read the job: {e}");
+            return;
+        }
+    };
+    let stored = match store.line_count(id) {
+        Ok(n) => n,
+        Err(e) => {
+            tracing::error!(job = id, "cannot read the job's lines: {e}");
+            return;
+        }
+    };
+    service
+        .running
+        .lock()
+        .unwrap_or_else(|e| e.into_inner())
+        .insert(id.to_string(), ctx.cancel.clone());
+    let _ = store.start_job(id);
+    let result = JobKind::parse(&record.kind)
+        .ok_or_else(|| JobError::Invalid(invalid("kind", "unknown job kind")))
+        .and_then(|kind| {
+            Spec::parse(kind, record.spec.as_bytes(), "spec.", ctx.limits)
+                .map_err(|e| JobError::Invalid(invalid("spec", &e.problem().detail)))
+        })
+        .and_then(|spec| compute(ctx, store, id, stored, &spec));
+    service
+        .running
+        .lock()
+        .unwrap_or_else(|e| e.into_inner())
+        .remove(id);
+    let finished = match result {
+        Ok(renderings) => {
+            for (ct, body) in &renderings.0 {
+                let _ = store.put_output(id, ct, body.clone());
+            }
+            let finished = store.finish_job(id, Outcome::Succeeded).wait();
+            if finished.is_ok() {
+                fill_cache(store, &record, &renderings);
+            }
+            finished
+        }
+        Err(JobError::Cancelled) if state.is_shutting_down() => {
+            // Stopped at a task boundary by SIGTERM: the next start resumes it.
+            store.requeue_job(id).wait()
+        }
+        Err(JobError::Cancelled) => store.finish_job(id, Outcome::Cancelled).wait(),
+        Err(e) => {
+            let problem = ApiError::from(e).problem();
+            let done = store.job(id).ok().flatten().map_or(0, |j| j.done);
+            store.append_task(
+                id,
+                vec![stored_line("error", &StreamError::from(problem.clone()))],
+                done,
+            );
+            store
+                .finish_job(
+                    id,
+                    Outcome::Failed {
+                        problem: serde_json::to_string(&problem).unwrap_or_default(),
+                    },
+                )
+                .wait()
+        }
+    };
+    if let Err(e) = finished {
+        tracing::error!(job = id, "the job's end could not be stored: {e}");
+    }
+}
+
+fn invalid(field: &str, message: &str) -> crate::model::Problems {
+    let mut p = crate::model::Problems::default();
+    p.push(field, message.to_string());
+    p
+}
+
+/// Computes a job of `spec`, appending its lines from line `stored` on.
+fn compute(
+    ctx: &JobContext<'_>,
+    store: &Store,
+    id: &str,
+    stored: u64,
+    spec: &Spec,
+) -> Result<Renderings, JobError> {
+    let total = spec.tasks();
+    // Line `i` (task `i`) is stored unless an earlier run stored it.
+    let emit = |i: u64, line: Bytes| {
+        if i >= stored {
+            store.append_task(id, vec![line], i + 1);
+        }
+    };
+    match spec {
+        Spec::Sweep(s) => {
+            let mut points = Vec::new();
+            let summary = jobs::sweep(s, ctx.limits, ctx.pool, ctx.cancel, ctx.counters, |p| {
+                emit(points.len() as u64, stored_line("point", &p));
+                points.push(p);
+                ControlFlow::Continue(())
+            })?;
+            emit(total, stored_line("done", &summary));
+            let svg = figures::sweep(s.parameter, &points);
+            Ok(Renderings(vec![(
+                Format::Svg.media_type(),
+                Bytes::from(svg),
+            )]))
+        }
+        Spec::ImpactMap(s) => {
+            let mut rows = 0u64;
+            let result = jobs::impact_map(
+                s,
+                ctx.limits,
+                ctx.pool,
+                ctx.cancel,
+                ctx.counters,
+                true,
+                |row| {
+                    emit(rows, stored_line("row", row));
+                    rows += 1;
+                    ControlFlow::Continue(())
+                },
+            )?;
+            let document = serde_json::to_vec(&result).unwrap_or_default();
+            let svg = figures::impact_map(&result, s.x_range, s.v_range);
+            let mut summary = result;
+            summary.rows.clear();
+            emit(rows.max(total), stored_line("summary", &summary));
+            Ok(Renderings(vec![
+                (Format::Json.media_type(), Bytes::from(document)),
+                (Format::Svg.media_type(), Bytes::from(svg)),
+            ]))
+        }
+        Spec::Simulation(s) => {
+            let result = jobs::simulate(s, ctx.limits, ctx.cancel, ctx.counters)?;
+            // The one line is the document itself.
+            let document = Bytes::from(serde_json::to_vec(&result).unwrap_or_default());
+            emit(0, document.clone());
+            Ok(Renderings(vec![(Format::Json.media_type(), document)]))
+        }
+    }
+}
+
+/// A succeeded job's representations into the result cache, for the synchronous endpoints
+/// and later jobs of the same request.
+fn fill_cache(store: &Store, record: &JobRecord, renderings: &Renderings) {
+    let Some(kind) = JobKind::parse(&record.kind) else {
+        return;
+    };
+    let key = &record.cache_key;
+    if kind.lines_format() == Format::Ndjson {
+        match store.lines(&record.id, 0, usize::MAX) {
+            Ok(lines) => {
+                let _ = store.cache_put(key, NDJSON, joined(&lines));
+            }
+            Err(e) => tracing::warn!("cannot read a job's lines for the cache: {e}"),
+        }
+    }
+    for (ct, body) in &renderings.0 {
+        let _ = store.cache_put(key, ct, body.clone());
+    }
+}
+
+/// Lines with their newlines, as one body.
+fn joined(lines: &[Bytes]) -> Bytes {
+    let mut out = BytesMut::with_capacity(lines.iter().map(|l| l.len() + 1).sum());
+    for l in lines {
+        out.put_slice(l);
+        out.put_u8(b'\n');
+    }
+    out.freeze()
+}
+
+/// A result's lines and renderings (by media type).
+type CachedResult = (Vec<Bytes>, Vec<(String, Bytes)>);
+
+/// A request's result from the cache, when its lines are cached: the lines, and whichever
+/// renderings are cached too (a missing one is looked up in the cache again when asked for).
+fn cached_result(
+    store: &Store,
+    kind: JobKind,
+    key: &str,
+) -> Result<Option<CachedResult>, StoreError> {
+    let Some(body) = store.cache_get(key, kind.lines_format().media_type())? else {
+        return Ok(None);
+    };
+    let lines = if kind.lines_format() == Format::Ndjson {
+        body.split(|&b| b == b'\n')
+            .filter(|l| !l.is_empty())
+            .map(|l| body.slice_ref(l))
+            .collect()
+    } else {
+        vec![body.clone()]
+    };
+    let mut outputs = Vec::new();
+    for &f in kind.formats() {
+        if f == Format::Ndjson {
+            continue;
+        }
+        let rendering = if f == kind.lines_format() {
+            Some(body.clone())
+        } else {
+            store.cache_get(key, f.media_type())?
+        };
+        if let Some(r) = rendering {
+            outputs.push((f.media_type().to_string(), r));
+        }
+    }
+    Ok(Some((lines, outputs)))
+}
+
+// ---- handlers ----
+
+fn idempotency_key(headers: &HeaderMap) -> Result<Option<String>, ApiError> {
+    let Some(v) = headers.get("idempotency-key") else {
+        return Ok(None);
+    };
+    let bad = |message: &str| {
+        ApiError::Invalid(vec![FieldProblem {
+            field: "Idempotency-Key".into(),
+            message: message.into(),
+        }])
+    };
+    let s = v
+        .to_str()
+        .map_err(|_| bad("must be visible ASCII characters"))?
+        .trim();
+    if s.is_empty() || s.len() > MAX_IDEMPOTENCY_KEY {
+        return Err(bad("must be 1 to 255 characters long"));
+    }
+    Ok(Some(s.to_string()))
+}
+
+/// Submit a job.
+///
+/// Validates `spec` exactly as the synchronous endpoint of `kind` does (the same problems,
+/// with fields under `spec.`), stores the job and answers `202` with its document and
+/// `Location`; the job then runs in the background and survives restarts of the service.
+/// A request whose result is cached is answered with a job that has already succeeded.
+/// With `Idempotency-Key`, the same key and body give the same job (`200`), the same key
+/// with another body a `422` naming the header.
+#[utoipa::path(
+    post,
+    path = "/v1/jobs",
+    tag = "jobs",
+    request_body(content = JobSubmission, content_type = "application/json"),
+    params(("Idempotency-Key" = Option<String>, Header, description = "Makes the submission safe to retry: the same key with the same body returns the job created first.")),
+    responses(
+        (status = 202, description = "The job is stored and queued (or, answered from the cache, already succeeded).", body = JobDocument,
+            headers(("Location" = String, description = "The job's URL."))),
+        (status = 200, description = "The job created earlier with the same Idempotency-Key and body.", body = JobDocument,
+            headers(("Location" = String, description = "The job's URL."))),
+        (status = 400, description = "The body is not valid JSON.", body = Problem, content_type = "application/problem+json"),
+        (status = 413, description = "The body is over the size limit.", body = Problem, content_type = "application/problem+json"),
+        (status = 415, description = "The body is not declared as JSON.", body = Problem, content_type = "application/problem+json"),
+        (status = 422, description = "An invalid kind or spec (fields under `spec.`), or an Idempotency-Key reused with another body.", body = Problem, content_type = "application/problem+json"),
+        (status = 503, description = "The job store cannot be used (full disk, I/O error) or the service is shutting down.", body = Problem, content_type = "application/problem+json"),
+    )
+)]
+async fn create_job(
+    State(state): State<AppState>,
+    who: Principal,
+    headers: HeaderMap,
+    super::json::ApiJson(submission): super::json::ApiJson<JobSubmission>,
+) -> Result<Response, Response> {
+    let Some(service) = state.job_service() else {
+        return Err(no_store(&state));
+    };
+    let spec_bytes = serde_json::to_vec(&submission.spec).unwrap_or_default();
+    let spec = Spec::parse(
+        submission.kind,
+        &spec_bytes,
+        "spec.",
+        &state.config().limits,
+    )
+    .map_err(IntoResponse::into_response)?;
+    let idempotency = idempotency_key(&headers).map_err(IntoResponse::into_response)?;
+    if state.is_shutting_down() {
+        return Err(ApiError::ShuttingDown.into_response());
+    }
+    let request = spec.canonical().map_err(IntoResponse::into_response)?;
+    let store = service.store().clone();
+    let (kind, key) = (submission.kind, request.key.clone());
+    let cached = blocking(move || cached_result(&store, kind, &key)).await?;
+    let (completed, outputs) = match cached {
+        Some((lines, outputs)) => (Some(lines), outputs),
+        None => (None, Vec::new()),
+    };
+    let job = NewJob {
+        owner: who.name.clone(),
+        idempotency: idempotency.map(|key| Idempotency {
+            key,
+            body_hash: request.body_hash(),
+        }),
+        request,
+        total: spec.tasks(),
+        completed,
+        outputs,
+    };
+    let created = service
+        .store()
+        .create_job(job)
+        .done()
+        .await
+        .map_err(store_error)?;
+    let (status, record) = match &created {
+        Created::New(j) => (StatusCode::ACCEPTED, j),
+        Created::Existing(j) => (StatusCode::OK, j),
+    };
+    if matches!(created, Created::New(_)) && !record.status.is_terminal() {
+        let _ = service.queue.send(record.id.clone());
+    }
+    let location = format!("/v1/jobs/{}", record.id);
+    Ok((
+        status,
+        [(header::LOCATION, location)],
+        axum::Json(JobDocument::of(record)),
+    )
+        .into_response())
+}
+
+/// List the caller's jobs, newest first.
+#[utoipa::path(
+    get,
+    path = "/v1/jobs",
+    tag = "jobs",
+    params(ListQuery),
+    responses(
+        (status = 200, description = "A page of the caller's jobs; `next_cursor` leads to the next.", body = JobList),
+        (status = 422, description = "A bad `limit` or `cursor`.", body = Problem, content_type = "application/problem+json"),
+        (status = 503, description = "The job store cannot be used.", body = Problem, content_type = "application/problem+json"),
+    )
+)]
+async fn list_jobs(
+    State(state): State<AppState>,
+    who: Principal,
+    Query(q): Query<ListQuery>,
+) -> Result<Response, Response> {
+    let Some(service) = state.job_service() else {
+        return Err(no_store(&state));
+    };
+    let limit = match q.limit.as_deref() {
+        None => DEFAULT_PAGE,
+        Some(l) => l
+            .parse::<usize>()
+            .ok()
+            .filter(|n| (1..=MAX_PAGE).contains(n))
+            .ok_or_else(|| {
+                ApiError::Invalid(vec![FieldProblem {
+                    field: "limit".into(),
+                    message: format!("must be an integer from 1 to {MAX_PAGE}, got {l:?}"),
+                }])
+                .into_response()
+            })?,
+    };
+    let store = service.store().clone();
+    let page = blocking(move || store.list_jobs(&who.name, limit, q.cursor.as_deref())).await?;
+    Ok(axum::Json(JobList {
+        jobs: page.jobs.iter().map(JobDocument::of).collect(),
+        next_cursor: page.next_cursor,
+    })
+    .into_response())
+}
+
+/// A job: its status and progress.
+#[utoipa::path(
+    get,
+    path = "/v1/jobs/{id}",
+    tag = "jobs",
+    params(("id" = String, Path, description = "The job's id.")),
+    responses(
+        (status = 200, description = "The job.", body = JobDocument),
+        (status = 404, description = "No such job (or another caller's).", body = Problem, content_type = "application/problem+json"),
+        (status = 503, description = "The job store cannot be used.", body = Problem, content_type = "application/problem+json"),
+    )
+)]
+async fn get_job(
+    State(state): State<AppState>,
+    who: Principal,
+    Path(id): Path<String>,
+) -> Result<Response, Response> {
+    let Some(service) = state.job_service() else {
+        return Err(no_store(&state));
+    };
+    let job = owned_job(service.store(), &id, &who).await?;
+    Ok(axum::Json(JobDocument::of(&job)).into_response())
+}
+
+/// Cancel a job, or delete it when it has finished.
+///
+/// A queued or running job is cancelled (it stops at its next check) and answered with its
+/// document; a finished one is deleted with its result (`204`).
+#[utoipa::path(
+    delete,
+    path = "/v1/jobs/{id}",
+    tag = "jobs",
+    params(("id" = String, Path, description = "The job's id.")),
+    responses(
+        (status = 200, description = "The job was cancelled.", body = JobDocument),
+        (status = 204, description = "The finished job was deleted."),
+        (status = 404, description = "No such job (or another caller's).", body = Problem, content_type = "application/problem+json"),
+        (status = 503, description = "The job store cannot be used.", body = Problem, content_type = "application/problem+json"),
+    )
+)]
+async fn delete_job(
+    State(state): State<AppState>,
+    who: Principal,
+    Path(id): Path<String>,
+) -> Result<Response, Response> {
+    let Some(service) = state.job_service() else {
+        return Err(no_store(&state));
+    };
+    let job = owned_job(service.store(), &id, &who).await?;
+    if job.status.is_terminal() {
+        service
+            .store()
+            .delete_job(&id)
+            .done()
+            .await
+            .map_err(store_error)?;
+        return Ok(StatusCode::NO_CONTENT.into_response());
+    }
+    service
+        .store()
+        .cancel_job(&id)
+        .done()
+        .await
+        .map_err(store_error)?;
+    if let Some(cancel) = service.running_cancel(&id) {
+        cancel.cancel();
+    }
+    let job = owned_job(service.store(), &id, &who).await?;
+    Ok(axum::Json(JobDocument::of(&job)).into_response())
+}
+
+/// A job's result.
+///
+/// The same body the synchronous endpoint gives, by `Accept`: NDJSON (sweeps, impact maps)
+/// is sent as far as it is stored and then followed until the job ends, like `tail -f`;
+/// `?from=N` starts at line N. JSON and SVG are ready once the job has succeeded (`409`
+/// before). A failed job's JSON or SVG is its problem.
+#[utoipa::path(
+    get,
+    path = "/v1/jobs/{id}/result",
+    tag = "jobs",
+    params(("id" = String, Path, description = "The job's id."), ResultQuery),
+    responses(
+        (status = 200, description = "The result: NDJSON lines as stored and then as computed, the JSON document or the SVG figure.",
+            headers(("ETag" = String, description = "The request's content address and the representation (once the job has succeeded).")),
+            content(
+                (String = "application/x-ndjson"),
+                (String = "application/json"),
+                (String = "image/svg+xml"),
+            )),
+        (status = 304, description = "`If-None-Match` names this result's ETag."),
+        (status = 404, description = "No such job (or another caller's).", body = Problem, content_type = "application/problem+json"),
+        (status = 409, description = "The job has not succeeded (yet), and the representation asked for needs the whole result.", body = Problem, content_type = "application/problem+json"),
+        (status = 422, description = "A bad `from`.", body = Problem, content_type = "application/problem+json"),
+        (status = 503, description = "The job store cannot be used.", body = Problem, content_type = "application/problem+json"),
+    )
+)]
+async fn get_job_result(
+    State(state): State<AppState>,
+    who: Principal,
+    Path(id): Path<String>,
+    Query(q): Query<ResultQuery>,
+    headers: HeaderMap,
+) -> Result<Response, Response> {
+    let Some(service) = state.job_service() else {
+        return Err(no_store(&state));
+    };
+    let job = owned_job(service.store(), &id, &who).await?;
+    let kind = JobKind::parse(&job.kind).unwrap_or(JobKind::Sweep);
+    let format = negotiate(&headers, kind.formats());
+    let from = match q.from.as_deref() {
+        None => 0,
+        Some(f) => f.parse::<u64>().map_err(|_| {
+            ApiError::Invalid(vec![FieldProblem {
+                field: "from".into(),
+                message: format!("must be a line number (0 or more), got {f:?}"),
+            }])
+            .into_response()
+        })?,
+    };
+    let etag = etag(&job.cache_key, format);
+    if job.status == JobStatus::Succeeded && if_none_match(&headers, &etag) {
+        return Ok(not_modified(&etag));
+    }
+    if format == Format::Ndjson {
+        let body = follow(state.clone(), service.store().clone(), id.clone(), from);
+        let mut res = ([(header::CONTENT_TYPE, NDJSON)], body).into_response();
+        if job.status == JobStatus::Succeeded {
+            set_cache_headers(res.headers_mut(), &etag);
+        }
+        return Ok(res);
+    }
+    match job.status {
+        JobStatus::Succeeded => {}
+        JobStatus::Failed => {
+            let problem: serde_json::Value = job
+                .error
+                .as_deref()
+                .and_then(|e| serde_json::from_str(e).ok())
+                .unwrap_or_default();
+            let status = problem
+                .get("status")
+                .and_then(|s| s.as_u64())
+                .and_then(|s| StatusCode::from_u16(s as u16).ok())
+                .unwrap_or(StatusCode::INTERNAL_SERVER_ERROR);
+            return Err((
+                status,
+                [(header::CONTENT_TYPE, PROBLEM_JSON)],
+                serde_json::to_vec(&problem).unwrap_or_default(),
+            )
+                .into_response());
+        }
+        s => {
+            return Err(problem_response(
+                StatusCode::CONFLICT,
+                "job-not-succeeded",
+                "Job not succeeded",
+                format!(
+                    "the job is {}; its {} is ready once it has succeeded (its progress is at /v1/jobs/{id})",
+                    s.as_str(),
+                    format.media_type()
+                ),
+            ))
+        }
+    }
+    let store = service.store().clone();
+    let (i, ct, key) = (id.clone(), format.media_type(), job.cache_key.clone());
+    // A job answered from cached lines may lack a rendering; the cache may have it.
+    let body = blocking(move || match store.output(&i, ct)? {
+        Some(b) => Ok(Some(b)),
+        None => store.cache_get(&key, ct),
+    })
+    .await?;
+    let Some(body) = body else {
+        return Err(problem_response(
+            StatusCode::NOT_FOUND,
+            "not-found",
+            "Not found",
+            format!(
+                "this job was answered from cached lines and its {ct} is no longer cached; its lines are at /v1/jobs/{id}/result with Accept: application/x-ndjson"
+            ),
+        ));
+    };
+    let mut res = ([(header::CONTENT_TYPE, ct)], body).into_response();
+    set_cache_headers(res.headers_mut(), &etag);
+    Ok(res)
+}
+
+/// The lines of a job from line `from` on: what is stored, then what is committed next,
+/// until the job has ended and every line is sent (or the service shuts down: the job is
+/// then queued for the next start, and the client resumes with `?from=`).
+fn follow(state: AppState, store: Store, id: String, from: u64) -> Body {
+    // Subscribed before the first read: a commit after any read wakes the stream.
+    let changes = store.subscribe(&id);
+    let stream = futures_util::stream::unfold(
+        (state, store, id, from, changes),
+        |(state, store, id, next, mut changes)| async move {
+            loop {
+                let (s, i) = (store.clone(), id.clone());
+                // The status first: lines stored before it became terminal are read next.
+                let read = tokio::task::spawn_blocking(move || {
+                    let status = s.job(&i)?.map(|j| j.status);
+                    let lines = s.lines(&i, next, READ_BATCH)?;
+                    Ok::<_, StoreError>((status, lines))
+                })
+                .await;
+                match read {
+                    Ok(Ok((Some(_), lines))) if !lines.is_empty() => {
+                        let n = lines.len() as u64;
+                        let chunk = joined(&lines);
+                        return Some((
+                            Ok::<_, Infallible>(chunk),
+                            (state, store, id, next + n, changes),
+                        ));
+                    }
+                    Ok(Ok((Some(status), _))) if !status.is_terminal() => {
+                        if state.is_shutting_down() {
+                            return None;
+                        }
+                        // Woken by the next commit; the timeout only rechecks the shutdown.
+                        let woken = tokio::time::timeout(SHUTDOWN_CHECK, changes.changed()).await;
+                        if matches!(woken, Ok(Err(_))) {
+                            return None;
+                        }
+                    }
+                    Ok(Err(e)) => {
+                        tracing::error!(job = %id, "a result stream stopped: {e}");
+                        return None;
+                    }
+                    _ => return None,
+                }
+            }
+        },
+    );
+    Body::from_stream(stream)
+}
+
+// ---- the result cache of the synchronous endpoints ----
+
+fn etag(key: &str, format: Format) -> String {
+    let tag = match format {
+        Format::Json => "json",
+        Format::Ndjson => "ndjson",
+        Format::Svg => "svg",
+    };
+    format!("\"{key}-{tag}\"")
+}
+
+/// Whether `If-None-Match` names `etag` (or is `*`).
+fn if_none_match(headers: &HeaderMap, etag: &str) -> bool {
+    headers
+        .get_all(header::IF_NONE_MATCH)
+        .iter()
+        .filter_map(|v| v.to_str().ok())
+        .flat_map(|v| v.split(','))
+        .map(|t| t.trim().trim_start_matches("W/"))
+        .any(|t| t == "*" || t == etag)
+}
+
+fn set_cache_headers(headers: &mut HeaderMap, etag: &str) {
+    if let Ok(v) = HeaderValue::from_str(etag) {
+        headers.insert(header::ETAG, v);
+    }
+    headers.insert(
+        header::CACHE_CONTROL,
+        HeaderValue::from_static(CACHE_CONTROL),
+    );
+    headers.insert(header::VARY, HeaderValue::from_static("accept"));
+}
+
+fn not_modified(etag: &str) -> Response {
+    let mut res = StatusCode::NOT_MODIFIED.into_response();
+    set_cache_headers(res.headers_mut(), etag);
+    res
+}
+
+/// The synchronous endpoint a request is for, if it computes a cacheable result.
+fn sync_kind(method: &Method, path: &str) -> Option<JobKind> {
+    if method != Method::POST {
+        return None;
+    }
+    match path {
+        "/v1/simulations" => Some(JobKind::Simulation),
+        "/v1/sweeps" => Some(JobKind::Sweep),
+        "/v1/impact-maps" => Some(JobKind::ImpactMap),
+        _ => None,
+    }
+}
+
+/// The representations the synchronous endpoint of `kind` offers (as its handler does).
+fn sync_formats(kind: JobKind) -> &'static [Format] {
+    match kind {
+        JobKind::Simulation => &[Format::Json, Format::Svg],
+        JobKind::Sweep => &[Format::Ndjson, Format::Svg],
+        JobKind::ImpactMap => &[Format::Json, Format::Ndjson, Format::Svg],
+    }
+}
+
+/// Middleware in front of the synchronous endpoints: a valid request whose result is
+/// cached is answered from the store without computing (with `ETag`, and `304` on
+/// `If-None-Match`); a result computed here is stored once it is complete. Anything else
+/// (an invalid request, no store) goes to the handler unchanged.
+pub(crate) async fn result_cache(
+    State(state): State<AppState>,
+    req: Request,
+    next: Next,
+) -> Response {
+    let (Some(kind), Some(service)) = (
+        sync_kind(req.method(), req.uri().path()),
+        state.job_service(),
+    ) else {
+        return next.run(req).await;
+    };
+    let (parts, body) = req.into_parts();
+    let bytes = match axum::body::to_bytes(body, usize::MAX).await {
+        Ok(b) => b,
+        Err(_) => {
+            return ApiError::BodyTooLarge {
+                limit: state.config().max_body_bytes,
+            }
+            .into_response()
+        }
+    };
+    let format = negotiate(&parts.headers, sync_formats(kind));
+    let key = Spec::parse(kind, &bytes, "", &state.config().limits)
+        .ok()
+        .and_then(|s| s.canonical().ok())
+        .map(|c| c.key);
+    let req = Request::from_parts(parts, Body::from(bytes));
+    let Some(key) = key else {
+        return next.run(req).await;
+    };
+    let etag = etag(&key, format);
+    let store = service.store().clone();
+    let ct = format.media_type();
+    let (s, k) = (store.clone(), key.clone());
+    let cached = tokio::task::spawn_blocking(move || s.cache_get(&k, ct))
+        .await
+        .ok()
+        .and_then(Result::ok)
+        .flatten();
+    if let Some(body) = cached {
+        if if_none_match(req.headers(), &etag) {
+            return not_modified(&etag);
+        }
+        let mut res = ([(header::CONTENT_TYPE, ct)], body).into_response();
+        set_cache_headers(res.headers_mut(), &etag);
+        return res;
+    }
+    let res = next.run(req).await;
+    if res.status() != StatusCode::OK {
+        return res;
+    }
+    let (mut parts, body) = res.into_parts();
+    set_cache_headers(&mut parts.headers, &etag);
+    let limit = store.config().cache_max_bytes as usize;
+    let teed = futures_util::stream::unfold(
+        (
+            body.into_data_stream(),
+            Some(BytesMut::new()),
+            store,
+            key,
+            format,
+        ),
+        move |(mut inner, mut acc, store, key, format)| async move {
+            match inner.next().await {
+                Some(Ok(chunk)) => {
+                    if let Some(a) = acc.as_mut() {
+                        if a.len() + chunk.len() <= limit {
+                            a.put_slice(&chunk);
+                        } else {
+                            acc = None;
+                        }
+                    }
+                    Some((Ok(chunk), (inner, acc, store, key, format)))
+                }
+                Some(Err(e)) => Some((Err(e), (inner, None, store, key, format))),
+                None => {
+                    if let Some(a) = acc.take() {
+                        if is_complete(format, &a) {
+                            let _ = store.cache_put(&key, format.media_type(), a.freeze());
+                        }
+                    }
+                    None
+                }
+            }
+        },
+    );
+    Response::from_parts(parts, Body::from_stream(teed))
+}
+
+/// A body that is a whole result: a stream must end with its `done` or `summary` line (not
+/// an `error` line, nor cut short).
+fn is_complete(format: Format, body: &[u8]) -> bool {
+    if format != Format::Ndjson {
+        return !body.is_empty();
+    }
+    let Some(body) = body.strip_suffix(b"\n") else {
+        return false;
+    };
+    let last = body
+        .iter()
+        .rposition(|&b| b == b'\n')
+        .map_or(body, |i| &body[i + 1..]);
+    last.starts_with(br#"{"type":"done""#) || last.starts_with(br#"{"type":"summary""#)
+}

@@ -1,0 +1,795 @@
+//! Jobs that outlive their request, over real TCP: the life cycle, `?from=N`, following a
+//! running job, idempotency, ownership, listing, cancellation, the result cache of the
+//! synchronous endpoints, an unusable store, concurrent submissions, and — with the built
+//! binary — a SIGKILL in the middle of a sweep and a SIGTERM that keeps a job queued.
+
+use std::path::Path;
+use std::process::{Child, Command, Stdio};
+use std::time::Duration;
+
+use axum::serve::ListenerExt;
+use geardyn::api::Principal;
+use geardyn::store::{JobStatus, Store, StoreConfig};
+use geardyn::{AppState, Config};
+use serde_json::{json, Value};
+
+struct Server {
+    base: String,
+    state: AppState,
+    client: reqwest::Client,
+}
+
+/// A service on 127.0.0.1:0; with a data dir, with the job store in it. Requests carrying
+/// `x-test-principal` are made by that principal (as an authentication layer would set it).
+async fn start(data_dir: Option<&Path>) -> Server {
+    let state = AppState::new(Config {
+        threads: 2,
+        ..Config::default()
+    })
+    .expect("pool");
+    if let Some(dir) = data_dir {
+        let store = Store::open(StoreConfig::new(dir)).expect("store");
+        state.attach_store(store).expect("attached");
+    }
+    let listener = tokio::net::TcpListener::bind("127.0.0.1:0").await.unwrap();
+    let addr = listener.local_addr().unwrap();
+    let app = geardyn::app(state.clone()).layer(axum::middleware::from_fn(
+        |mut req: axum::extract::Request, next: axum::middleware::Next| async move {
+            if let Some(name) = req
+                .headers()
+                .get("x-test-principal")
+                .and_then(|v| v.to_str().ok())
+            {
+                let p = Principal { name: name.into() };
+                req.extensions_mut().insert(p);
+            }
+            next.run(req).await
+        },
+    ));
+    let listener = listener.tap_io(|tcp| {
+        let _ = tcp.set_nodelay(true);
+    });
+    tokio::spawn(async move { axum::serve(listener, app).await.unwrap() });
+    Server {
+        base: format!("http://{addr}"),
+        state,
+        client: reqwest::Client::new(),
+    }
+}
+
+impl Server {
+    fn url(&self, path: &str) -> String {
+        format!("{}{path}", self.base)
+    }
+}
+
+async fn submit(client: &reqwest::Client, base: &str, body: &Value) -> reqwest::Response {
+    client
+        .post(format!("{base}/v1/jobs"))
+        .json(body)
+        .send()
+        .await
+        .unwrap()
+}
+
+async fn get_json(client: &reqwest::Client, url: &str) -> Value {
+    let r = client.get(url).send().await.unwrap();
+    assert_eq!(r.status(), 200, "{url}");
+    r.json().await.unwrap()
+}
+
+/// Polls a job until `done(job)` (bounded: a hang fails, the timing is not asserted).
+async fn wait_for(
+    client: &reqwest::Client,
+    base: &str,
+    id: &str,
+    done: impl Fn(&Value) -> bool,
+) -> Value {
+    for _ in 0..6000 {
+        if let Ok(r) = client.get(format!("{base}/v1/jobs/{id}")).send().await {
+            if r.status() == 200 {
+                let j: Value = r.json().await.unwrap();
+                if done(&j) {
+                    return j;
+                }
+            }
+        }
+        tokio::time::sleep(Duration::from_millis(20)).await;
+    }
+    panic!("job {id} did not get there");
+}
+
+fn is_finished(j: &Value) -> bool {
+    matches!(
+        j["status"].as_str(),
+        Some("succeeded" | "failed" | "cancelled")
+    )
+}
+
+fn small_sweep(points: u64) -> Value {
+    json!({"parameter": "omega", "start": 0.8, "stop": 1.6, "points": points,
+           "transient_periods": 30, "record_periods": 8, "max_period": 4})
+}
+
+/// A sweep line without its timing field (`elapsed_ms` of the `done` line).
+fn untimed(line: &str) -> Value {
+    let mut v: Value = serde_json::from_str(line).unwrap();
+    if let Some(o) = v.as_object_mut() {
+        o.remove("elapsed_ms");
+    }
+    v
+}
+
+fn lines(body: &str) -> Vec<String> {
+    body.lines().map(str::to_string).collect()
+}
+
+/// The synchronous sweep on a service without a store (no cache): the reference.
+async fn reference_sweep(spec: &Value) -> Vec<String> {
+    let s = start(None).await;
+    let r = s
+        .client
+        .post(s.url("/v1/sweeps"))
+        .json(spec)
+        .send()
+        .await
+        .unwrap();
+    assert_eq!(r.status(), 200);
+    lines(&r.text().await.unwrap())
+}
+
+fn assert_same_sweep(got: &[String], want: &[String]) {
+    assert_eq!(got.len(), want.len(), "line count");
+    // Points byte for byte; the done line apart from its wall time.
+    assert_eq!(got[..got.len() - 1], want[..want.len() - 1]);
+    assert_eq!(untimed(&got[got.len() - 1]), untimed(&want[want.len() - 1]));
+    assert!(got[got.len() - 1].starts_with(r#"{"type":"done""#));
+}
+
+#[tokio::test]
+async fn job_life_cycle_and_result_equal_to_the_synchronous_sweep() {
+    let tmp = tempfile::tempdir().unwrap();
+    let s = start(Some(tmp.path())).await;
+    let spec = small_sweep(6);
+    let r = submit(&s.client, &s.base, &json!({"kind": "sweep", "spec": spec})).await;
+    assert_eq!(r.status(), 202);
+    let location = r.headers()["location"].to_str().unwrap().to_string();
+    let doc: Value = r.json().await.unwrap();
+    let id = doc["id"].as_str().unwrap().to_string();
+    assert_eq!(location, format!("/v1/jobs/{id}"));
+    assert_eq!(doc["kind"], "sweep");
+    assert!(matches!(doc["status"].as_str(), Some("queued" | "running")));
+    assert_eq!(doc["progress"]["total"], 6);
+    assert_eq!(doc["result_url"], format!("/v1/jobs/{id}/result"));
+    assert!(doc["created_at"].as_str().unwrap().ends_with('Z'));
+    assert_eq!(uuid_version(&id), Some(4), "ids are UUID v4 (random): {id}");
+
+    let done = wait_for(&s.client, &s.base, &id, is_finished).await;
+    assert_eq!(done["status"], "succeeded", "{done}");
+    assert_eq!(done["progress"], json!({"done": 6, "total": 6}));
+    assert!(done["started_at"].as_str().unwrap() <= done["finished_at"].as_str().unwrap());
+    assert!(done.get("error").is_none());
+
+    let r = s
+        .client
+        .get(s.url(&location) + "/result")
+        .send()
+        .await
+        .unwrap();
+    assert_eq!(r.status(), 200);
+    assert_eq!(r.headers()["content-type"], "application/x-ndjson");
+    let etag = r.headers()["etag"].to_str().unwrap().to_string();
+    let got = lines(&r.text().await.unwrap());
+    let want = reference_sweep(&spec).await;
+    assert_same_sweep(&got, &want);
+
+    // ?from=N resumes at line N.
+    let tail = s
+        .client
+        .get(s.url(&format!("/v1/jobs/{id}/result?from=4")))
+        .send()
+        .await
+        .unwrap()
+        .text()
+        .await
+        .unwrap();
+    assert_eq!(lines(&tail), got[4..].to_vec());
+    // The figure, and revalidation.
+    let svg = s
+        .client
+        .get(s.url(&format!("/v1/jobs/{id}/result")))
+        .header("accept", "image/svg+xml")
+        .send()
+        .await
+        .unwrap();
+    assert_eq!(svg.status(), 200);
+    assert_eq!(svg.headers()["content-type"], "image/svg+xml");
+    assert!(svg.text().await.unwrap().starts_with("<svg"));
+    let r = s
+        .client
+        .get(s.url(&format!("/v1/jobs/{id}/result")))
+        .header("if-none-match", &etag)
+        .send()
+        .await
+        .unwrap();
+    assert_eq!(r.status(), 304);
+
+    // Finished: DELETE removes it.
+    let r = s.client.delete(s.url(&location)).send().await.unwrap();
+    assert_eq!(r.status(), 204);
+    let r = s.client.get(s.url(&location)).send().await.unwrap();
+    assert_eq!(r.status(), 404);
+    assert_eq!(r.headers()["content-type"], "application/problem+json");
+}
+
+fn uuid_version(id: &str) -> Option<u32> {
+    // xxxxxxxx-xxxx-Vxxx-Nxxx-xxxxxxxxxxxx
+    let parts: Vec<&str> = id.split('-').collect();
+    (parts.len() == 5 && parts.iter().map(|p| p.len()).eq([8, 4, 4, 4, 12]))
+        .then(|| parts[2].chars().next()?.to_digit(16))
+        .flatten()
+}
+
+#[tokio::test]
+async fn a_running_job_is_followed_to_its_end_and_every_kind_runs() {
+    let tmp = tempfile::tempdir().unwrap();
+    let s = start(Some(tmp.path())).await;
+    let spec = small_sweep(24);
+    let r = submit(&s.client, &s.base, &json!({"kind": "sweep", "spec": spec})).await;
+    let id = r.json::<Value>().await.unwrap()["id"]
+        .as_str()
+        .unwrap()
+        .to_string();
+    // Asked for at once: the stream sends what is stored and follows until done.
+    let followed = s
+        .client
+        .get(s.url(&format!("/v1/jobs/{id}/result")))
+        .send()
+        .await
+        .unwrap()
+        .text()
+        .await
+        .unwrap();
+    assert_same_sweep(&lines(&followed), &reference_sweep(&spec).await);
+
+    // An impact map and a simulation as jobs: the JSON documents of the synchronous
+    // endpoints (apart from wall times).
+    let reference = start(None).await;
+    for (kind, path, spec) in [
+        (
+            "impact-map",
+            "/v1/impact-maps",
+            json!({"grid": [5, 4], "transient_periods": 20, "record_periods": 8, "max_period": 4}),
+        ),
+        (
+            "simulation",
+            "/v1/simulations",
+            json!({"transient_periods": 50, "record_periods": 8, "max_period": 4}),
+        ),
+    ] {
+        let r = submit(&s.client, &s.base, &json!({"kind": kind, "spec": spec})).await;
+        assert_eq!(r.status(), 202, "{kind}");
+        let id = r.json::<Value>().await.unwrap()["id"]
+            .as_str()
+            .unwrap()
+            .to_string();
+        let done = wait_for(&s.client, &s.base, &id, is_finished).await;
+        assert_eq!(done["status"], "succeeded", "{kind}: {done}");
+        let got = get_json(&s.client, &s.url(&format!("/v1/jobs/{id}/result"))).await;
+        let want: Value = reference
+            .client
+            .post(reference.url(path))
+            .json(&spec)
+            .send()
+            .await
+            .unwrap()
+            .json()
+            .await
+            .unwrap();
+        assert_eq!(without_timing(got), without_timing(want), "{kind}");
+    }
+}
+
+/// A document without its wall-time fields (`elapsed_ms` anywhere).
+fn without_timing(mut v: Value) -> Value {
+    fn strip(v: &mut Value) {
+        match v {
+            Value::Object(o) => {
+                o.remove("elapsed_ms");
+                o.values_mut().for_each(strip);
+            }
+            Value::Array(a) => a.iter_mut().for_each(strip),
+            _ => {}
+        }
+    }
+    strip(&mut v);
+    v
+}
+
+#[tokio::test]
+async fn idempotency_keys_and_invalid_submissions() {
+    let tmp = tempfile::tempdir().unwrap();
+    let s = start(Some(tmp.path())).await;
+    let body = json!({"kind": "sweep", "spec": small_sweep(3)});
+    let post = |body: Value, key: &'static str| {
+        let c = s.client.clone();
+        let url = s.url("/v1/jobs");
+        async move {
+            c.post(url)
+                .header("idempotency-key", key)
+                .json(&body)
+                .send()
+                .await
+                .unwrap()
+        }
+    };
+    let first = post(body.clone(), "key-1").await;
+    assert_eq!(first.status(), 202);
+    let first: Value = first.json().await.unwrap();
+    let again = post(body.clone(), "key-1").await;
+    assert_eq!(again.status(), 200);
+    assert_eq!(again.json::<Value>().await.unwrap()["id"], first["id"]);
+    let other = post(json!({"kind": "sweep", "spec": small_sweep(4)}), "key-1").await;
+    assert_eq!(other.status(), 422);
+    let p: Value = other.json().await.unwrap();
+    assert_eq!(p["errors"][0]["field"], "Idempotency-Key");
+    // A new key is a new job.
+    let fresh = post(body.clone(), "key-2").await;
+    assert_eq!(fresh.status(), 202);
+    assert_ne!(fresh.json::<Value>().await.unwrap()["id"], first["id"]);
+
+    // The spec is validated as the synchronous endpoint does, its fields under `spec.`.
+    for (body, field) in [
+        (
+            json!({"kind": "sweep", "spec": {"points": 0}}),
+            "spec.points",
+        ),
+        (
+            json!({"kind": "sweep", "spec": {"pionts": 3}}),
+            "spec.pionts",
+        ),
+        (json!({"kind": "teleport", "spec": {}}), "kind"),
+        (json!({"kind": "sweep"}), "spec"),
+    ] {
+        let r = submit(&s.client, &s.base, &body).await;
+        assert_eq!(r.status(), 422, "{body}");
+        assert_eq!(r.headers()["content-type"], "application/problem+json");
+        let p: Value = r.json().await.unwrap();
+        assert_eq!(p["errors"][0]["field"], field, "{p}");
+    }
+    let r = s
+        .client
+        .get(s.url("/v1/jobs/00000000-0000-4000-8000-000000000000"))
+        .send()
+        .await
+        .unwrap();
+    assert_eq!(r.status(), 404);
+}
+
+#[tokio::test]
+async fn jobs_belong_to_their_owner_and_list_newest_first_with_a_cursor() {
+    let tmp = tempfile::tempdir().unwrap();
+    let s = start(Some(tmp.path())).await;
+    let as_who = |who: &'static str, body: Value| {
+        let c = s.client.clone();
+        let url = s.url("/v1/jobs");
+        async move {
+            let r = c
+                .post(url)
+                .header("x-test-principal", who)
+                .json(&body)
+                .send()
+                .await
+                .unwrap();
+            assert_eq!(r.status(), 202);
+            r.json::<Value>().await.unwrap()["id"]
+                .as_str()
+                .unwrap()
+                .to_string()
+        }
+    };
+    let mut alice = Vec::new();
+    for i in 0..5 {
+        let spec = json!({"transient_periods": 10 + i, "record_periods": 4, "max_period": 2});
+        alice.push(as_who("alice", json!({"kind": "simulation", "spec": spec})).await);
+    }
+    let bob = as_who("bob", json!({"kind": "simulation", "spec": {"record_periods": 4, "max_period": 2, "transient_periods": 10}})).await;
+    // Bob's job does not exist for Alice.
+    for path in [format!("/v1/jobs/{bob}"), format!("/v1/jobs/{bob}/result")] {
+        let r = s
+            .client
+            .get(s.url(&path))
+            .header("x-test-principal", "alice")
+            .send()
+            .await
+            .unwrap();
+        assert_eq!(r.status(), 404, "{path}");
+    }
+    let r = s
+        .client
+        .delete(s.url(&format!("/v1/jobs/{bob}")))
+        .header("x-test-principal", "alice")
+        .send()
+        .await
+        .unwrap();
+    assert_eq!(r.status(), 404);
+    // Alice's list: only hers, newest first, two a page.
+    alice.reverse();
+    let mut seen = Vec::new();
+    let mut cursor: Option<String> = None;
+    for _ in 0..10 {
+        let mut url = s.url("/v1/jobs?limit=2");
+        if let Some(c) = &cursor {
+            url += &format!("&cursor={c}");
+        }
+        let page: Value = s
+            .client
+            .get(url)
+            .header("x-test-principal", "alice")
+            .send()
+            .await
+            .unwrap()
+            .json()
+            .await
+            .unwrap();
+        let jobs = page["jobs"].as_array().unwrap();
+        assert!(jobs.len() <= 2);
+        seen.extend(jobs.iter().map(|j| j["id"].as_str().unwrap().to_string()));
+        cursor = page["next_cursor"].as_str().map(str::to_string);
+        if cursor.is_none() {
+            break;
+        }
+    }
+    assert_eq!(seen, alice);
+    for bad in ["limit=0", "limit=x", "cursor=zzz"] {
+        let r = s
+            .client
+            .get(s.url(&format!("/v1/jobs?{bad}")))
+            .send()
+            .await
+            .unwrap();
+        assert_eq!(r.status(), 422, "{bad}");
+        let p: Value = r.json().await.unwrap();
+        assert_eq!(p["errors"][0]["field"], bad.split('=').next().unwrap());
+    }
+}
+
+#[tokio::test]
+async fn delete_cancels_a_running_job() {
+    let tmp = tempfile::tempdir().unwrap();
+    let s = start(Some(tmp.path())).await;
+    let spec = json!({"parameter": "omega", "start": 0.8, "stop": 1.6, "points": 400,
+                      "transient_periods": 300, "record_periods": 50, "max_period": 8});
+    let r = submit(&s.client, &s.base, &json!({"kind": "sweep", "spec": spec})).await;
+    let id = r.json::<Value>().await.unwrap()["id"]
+        .as_str()
+        .unwrap()
+        .to_string();
+    wait_for(&s.client, &s.base, &id, |j| {
+        j["progress"]["done"].as_u64() >= Some(1)
+    })
+    .await;
+    let r = s
+        .client
+        .delete(s.url(&format!("/v1/jobs/{id}")))
+        .send()
+        .await
+        .unwrap();
+    assert_eq!(r.status(), 200);
+    assert_eq!(r.json::<Value>().await.unwrap()["status"], "cancelled");
+    // The job stops: its slot is released and its progress stays below the total.
+    for _ in 0..3000 {
+        if s.state.running_jobs() == 0 {
+            break;
+        }
+        tokio::time::sleep(Duration::from_millis(10)).await;
+    }
+    assert_eq!(s.state.running_jobs(), 0);
+    let j = get_json(&s.client, &s.url(&format!("/v1/jobs/{id}"))).await;
+    assert_eq!(j["status"], "cancelled");
+    assert!(j["progress"]["done"].as_u64().unwrap() < 400);
+    // A cancelled job has no document to give.
+    let r = s
+        .client
+        .get(s.url(&format!("/v1/jobs/{id}/result")))
+        .header("accept", "image/svg+xml")
+        .send()
+        .await
+        .unwrap();
+    assert_eq!(r.status(), 409);
+}
+
+async fn work_done(s: &Server) -> (u64, u64) {
+    let h = get_json(&s.client, &s.url("/healthz")).await;
+    (
+        h["work"]["trajectories"].as_u64().unwrap(),
+        h["work"]["periods"].as_u64().unwrap(),
+    )
+}
+
+#[tokio::test]
+async fn a_cached_sweep_is_answered_without_new_work_and_revalidates() {
+    let tmp = tempfile::tempdir().unwrap();
+    let s = start(Some(tmp.path())).await;
+    let spec = small_sweep(5);
+    let first = s
+        .client
+        .post(s.url("/v1/sweeps"))
+        .json(&spec)
+        .send()
+        .await
+        .unwrap();
+    assert_eq!(first.status(), 200);
+    let etag = first.headers()["etag"].to_str().unwrap().to_string();
+    let first_body = first.bytes().await.unwrap();
+    let before = work_done(&s).await;
+    assert!(before.0 >= 5, "the first answer computed five points");
+    // The cache is written once the stream has ended (a few ms later): retry until an
+    // answer does no work, i.e. came from the cache.
+    let mut hit = None;
+    for _ in 0..500 {
+        let w0 = work_done(&s).await;
+        let r = s
+            .client
+            .post(s.url("/v1/sweeps"))
+            .json(&spec)
+            .send()
+            .await
+            .unwrap();
+        let etag_now = r.headers()["etag"].to_str().unwrap().to_string();
+        let body = r.bytes().await.unwrap();
+        if work_done(&s).await == w0 {
+            hit = Some((etag_now, body));
+            break;
+        }
+        tokio::time::sleep(Duration::from_millis(20)).await;
+    }
+    let (etag2, hit) = hit.expect("an answer from the cache");
+    assert_eq!(etag2, etag);
+    let (hit_lines, first_lines) = (
+        lines(std::str::from_utf8(&hit).unwrap()),
+        lines(std::str::from_utf8(&first_body).unwrap()),
+    );
+    assert_same_sweep(&hit_lines, &first_lines);
+    // Every later answer: the same bytes, no work.
+    let settled = work_done(&s).await;
+    let r = s
+        .client
+        .post(s.url("/v1/sweeps"))
+        .json(&spec)
+        .send()
+        .await
+        .unwrap();
+    assert_eq!(r.bytes().await.unwrap(), hit);
+    assert_eq!(work_done(&s).await, settled, "a cache hit does no work");
+    // Revalidation.
+    let r = s
+        .client
+        .post(s.url("/v1/sweeps"))
+        .header("if-none-match", &etag)
+        .json(&spec)
+        .send()
+        .await
+        .unwrap();
+    assert_eq!(r.status(), 304);
+    assert_eq!(r.headers()["etag"].to_str().unwrap(), etag);
+    assert!(r.headers()["cache-control"]
+        .to_str()
+        .unwrap()
+        .contains("no-cache"));
+    // The same request spelled with its defaults has the same key; another does not.
+    let mut spelled = spec.clone();
+    spelled["direction"] = json!("up");
+    let r = s
+        .client
+        .post(s.url("/v1/sweeps"))
+        .json(&spelled)
+        .send()
+        .await
+        .unwrap();
+    assert_eq!(r.headers()["etag"].to_str().unwrap(), etag);
+    // A job of the cached request succeeds at once, without work.
+    let r = submit(&s.client, &s.base, &json!({"kind": "sweep", "spec": spec})).await;
+    assert_eq!(r.status(), 202);
+    let doc: Value = r.json().await.unwrap();
+    assert_eq!(doc["status"], "succeeded");
+    assert_eq!(work_done(&s).await, settled);
+}
+
+#[tokio::test]
+async fn concurrent_submissions_from_many_clients_lose_nothing() {
+    let tmp = tempfile::tempdir().unwrap();
+    let s = start(Some(tmp.path())).await;
+    let clients = 24;
+    let handles: Vec<_> = (0..clients)
+        .map(|i| {
+            let base = s.base.clone();
+            tokio::spawn(async move {
+                // Each client its own connection pool.
+                let c = reqwest::Client::new();
+                let spec =
+                    json!({"transient_periods": 10 + i, "record_periods": 4, "max_period": 2});
+                let r = submit(&c, &base, &json!({"kind": "simulation", "spec": spec})).await;
+                assert_eq!(r.status(), 202);
+                r.json::<Value>().await.unwrap()["id"]
+                    .as_str()
+                    .unwrap()
+                    .to_string()
+            })
+        })
+        .collect();
+    let mut ids = Vec::new();
+    for h in handles {
+        ids.push(h.await.unwrap());
+    }
+    let distinct: std::collections::HashSet<&String> = ids.iter().collect();
+    assert_eq!(distinct.len(), clients as usize);
+    for id in &ids {
+        let j = wait_for(&s.client, &s.base, id, is_finished).await;
+        assert_eq!(j["status"], "succeeded", "{j}");
+    }
+    let page = get_json(&s.client, &s.url("/v1/jobs?limit=100")).await;
+    assert_eq!(page["jobs"].as_array().unwrap().len(), clients as usize);
+}
+
+#[tokio::test]
+async fn an_unusable_store_answers_503_naming_the_problem() {
+    let tmp = tempfile::tempdir().unwrap();
+    std::fs::write(tmp.path().join(geardyn::store::DB_FILE), vec![0x5au8; 8192]).unwrap();
+    let err = Store::open(StoreConfig::new(tmp.path()))
+        .err()
+        .expect("a garbage file is refused");
+    let s = start(None).await;
+    s.state.store_unavailable(err.to_string());
+    let r = submit(
+        &s.client,
+        &s.base,
+        &json!({"kind": "sweep", "spec": small_sweep(2)}),
+    )
+    .await;
+    assert_eq!(r.status(), 503);
+    let p: Value = r.json().await.unwrap();
+    assert_eq!(p["type"], "urn:geardyn:problem:storage-unavailable");
+    let detail = p["detail"].as_str().unwrap();
+    assert!(detail.contains(geardyn::store::DB_FILE), "{detail}");
+    // The synchronous endpoints still work.
+    let r = s
+        .client
+        .post(s.url("/v1/sweeps"))
+        .json(&small_sweep(2))
+        .send()
+        .await
+        .unwrap();
+    assert_eq!(r.status(), 200);
+}
+
+// ---- the binary: crash and shutdown ----
+
+struct Service {
+    child: Child,
+    base: String,
+}
+
+impl Drop for Service {
+    fn drop(&mut self) {
+        let _ = self.child.kill();
+        let _ = self.child.wait();
+    }
+}
+
+fn free_port() -> u16 {
+    std::net::TcpListener::bind("127.0.0.1:0")
+        .unwrap()
+        .local_addr()
+        .unwrap()
+        .port()
+}
+
+async fn spawn_service(data_dir: &Path) -> Service {
+    let port = free_port();
+    let child = Command::new(env!("CARGO_BIN_EXE_geardyn"))
+        .args(["--addr", &format!("127.0.0.1:{port}"), "--threads", "1"])
+        .env("GEARDYN_DATA_DIR", data_dir)
+        .env("RUST_LOG", "geardyn=warn")
+        .stdout(Stdio::null())
+        .stderr(Stdio::null())
+        .spawn()
+        .expect("the binary starts");
+    // Owned at once: dropping it (a panic below included) kills and reaps the process.
+    let svc = Service {
+        child,
+        base: format!("http://127.0.0.1:{port}"),
+    };
+    let client = reqwest::Client::new();
+    for _ in 0..1000 {
+        if let Ok(r) = client.get(format!("{}/healthz", svc.base)).send().await {
+            if r.status() == 200 {
+                return svc;
+            }
+        }
+        tokio::time::sleep(Duration::from_millis(20)).await;
+    }
+    panic!("the service did not come up");
+}
+
+/// Enough points to be killed midway: tens of ms each on one thread.
+fn crash_sweep() -> Value {
+    json!({"parameter": "omega", "start": 0.8, "stop": 1.6, "points": 40,
+           "transient_periods": 400, "record_periods": 32, "max_period": 8})
+}
+
+#[tokio::test]
+async fn a_sweep_job_survives_sigkill_and_ends_equal_to_the_synchronous_sweep() {
+    let tmp = tempfile::tempdir().unwrap();
+    let client = reqwest::Client::new();
+    let spec = crash_sweep();
+    let id = {
+        let mut svc = spawn_service(tmp.path()).await;
+        let r = submit(&client, &svc.base, &json!({"kind": "sweep", "spec": spec})).await;
+        assert_eq!(r.status(), 202);
+        let id = r.json::<Value>().await.unwrap()["id"]
+            .as_str()
+            .unwrap()
+            .to_string();
+        let j = wait_for(&client, &svc.base, &id, |j| {
+            j["progress"]["done"].as_u64() >= Some(5) || is_finished(j)
+        })
+        .await;
+        assert_eq!(j["status"], "running", "killed midway: {j}");
+        svc.child.kill().unwrap(); // SIGKILL
+        svc.child.wait().unwrap();
+        id
+    };
+    let svc = spawn_service(tmp.path()).await;
+    let j = wait_for(&client, &svc.base, &id, is_finished).await;
+    assert_eq!(j["status"], "succeeded", "{j}");
+    assert_eq!(j["progress"], json!({"done": 40, "total": 40}));
+    let got = client
+        .get(format!("{}/v1/jobs/{id}/result", svc.base))
+        .send()
+        .await
+        .unwrap()
+        .text()
+        .await
+        .unwrap();
+    assert_same_sweep(&lines(&got), &reference_sweep(&spec).await);
+}
+
+#[tokio::test]
+async fn sigterm_keeps_a_running_job_queued() {
+    let tmp = tempfile::tempdir().unwrap();
+    let client = reqwest::Client::new();
+    let mut svc = spawn_service(tmp.path()).await;
+    let r = submit(
+        &client,
+        &svc.base,
+        &json!({"kind": "sweep", "spec": crash_sweep()}),
+    )
+    .await;
+    let id = r.json::<Value>().await.unwrap()["id"]
+        .as_str()
+        .unwrap()
+        .to_string();
+    let j = wait_for(&client, &svc.base, &id, |j| {
+        j["progress"]["done"].as_u64() >= Some(2) || is_finished(j)
+    })
+    .await;
+    assert_eq!(j["status"], "running");
+    let pid = svc.child.id().to_string();
+    let term = Command::new("kill")
+        .args(["-TERM", &pid])
+        .status()
+        .expect("kill runs");
+    assert!(term.success());
+    let exit = svc.child.wait().unwrap();
+    assert!(exit.success(), "a graceful exit: {exit:?}");
+    let store = Store::open(StoreConfig::new(tmp.path())).unwrap();
+    let job = store.job(&id).unwrap().unwrap();
+    assert_eq!(
+        job.status,
+        JobStatus::Queued,
+        "queued for the next start, not failed"
+    );
+    assert!(job.done >= 2 && job.done < 40, "{job:?}");
+    assert_eq!(store.line_count(&id).unwrap(), job.done);
+}
