@@ -17,7 +17,7 @@ pub mod model;
 pub mod solve;
 pub mod store;
 
-pub use api::{AppState, Config};
+pub use api::{AppState, Config, TestHooks};
 
 /// The HTTP service as an axum router, buildable in tests without a server:
 /// `axum::serve(listener, geardyn::app(state))`.

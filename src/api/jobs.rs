@@ -31,8 +31,8 @@ use super::json::parse;
 use super::ndjson::{self, NDJSON};
 use super::negotiate::{negotiate, Format};
 use super::principal::Principal;
-use super::state::{AppState, JobContext};
-use crate::jobs::{self, ImpactMapSpec, JobError, SimulationSpec, SweepSpec};
+use super::state::{AppState, Estimate, JobContext};
+use crate::jobs::{self, CancelReason, ImpactMapSpec, JobError, SimulationSpec, SweepSpec};
 use crate::model::FieldProblem;
 use crate::store::{
     CanonicalRequest, Created, Idempotency, JobRecord, JobStatus, NewJob, Outcome, Store,
@@ -155,6 +155,30 @@ impl Spec {
             Spec::ImpactMap(s) => CanonicalRequest::new(kind, s),
         }
         .map_err(|e| ApiError::Internal(format!("the request does not serialize: {e}")))
+    }
+
+    /// What the job costs, for admission: its work, and the memory of what it keeps until
+    /// its end (every point or row, for the renderings made then).
+    fn estimate(&self) -> Estimate {
+        match self {
+            Spec::Simulation(s) => Estimate {
+                work: s.run_settings().periods(),
+                memory_bytes: s.output_values().saturating_mul(64),
+            },
+            Spec::Sweep(s) => Estimate {
+                work: s.work(),
+                memory_bytes: s
+                    .total_points()
+                    .saturating_mul(s.record_periods.saturating_mul(96).saturating_add(1024)),
+            },
+            Spec::ImpactMap(s) => Estimate {
+                work: s.work(),
+                memory_bytes: s.grid[0]
+                    .saturating_mul(64)
+                    .saturating_add(512)
+                    .saturating_mul(s.grid[1]),
+            },
+        }
     }
 
     /// Tasks of the job (its progress total): points, rows, or one trajectory.
@@ -445,12 +469,26 @@ async fn dispatch(
         let Ok(slot) = slots.clone().acquire_owned().await else {
             return;
         };
+        let store = service.store.clone();
+        let (s2, i2) = (store.clone(), id.clone());
+        let record = tokio::task::spawn_blocking(move || s2.job(&i2)).await;
+        let Ok(Ok(Some(record))) = record else {
+            continue; // deleted meanwhile, or unreadable (logged when run)
+        };
+        if record.status.is_terminal() {
+            continue;
+        }
+        let (kind, estimate) = match parse_record(&record, &state.config().limits) {
+            Ok(spec) => (spec.kind().as_str(), spec.estimate()),
+            // Not runnable any more (a spec this version refuses): run_job fails it.
+            Err(_) => ("job", Estimate::default()),
+        };
         let job = loop {
             if state.is_shutting_down() {
                 // What is still queued stays queued in the store, for the next start.
                 return;
             }
-            match state.admit() {
+            match state.admit(kind, estimate) {
                 Ok(job) => break job,
                 Err(ApiError::Overloaded { .. }) => {
                     tokio::time::sleep(Duration::from_millis(100)).await
@@ -526,10 +564,13 @@ fn run_job(ctx: &JobContext<'_>, state: &AppState, service: &JobService, id: &st
             }
             finished
         }
-        Err(JobError::Cancelled) if state.is_shutting_down() => {
+        Err(JobError::Cancelled)
+            if state.is_shutting_down() || ctx.cancel.reason() == Some(CancelReason::Shutdown) =>
+        {
             // Stopped at a task boundary by SIGTERM: the next start resumes it.
             store.requeue_job(id).wait()
         }
+        // DELETE (the store says cancelled already) or any other stop without an error.
         Err(JobError::Cancelled) => store.finish_job(id, Outcome::Cancelled).wait(),
         Err(e) => {
             let problem = ApiError::from(e).problem();
@@ -552,6 +593,14 @@ fn run_job(ctx: &JobContext<'_>, state: &AppState, service: &JobService, id: &st
     if let Err(e) = finished {
         tracing::error!(job = id, "the job's end could not be stored: {e}");
     }
+}
+
+/// The validated spec of a stored job.
+fn parse_record(record: &JobRecord, limits: &jobs::Limits) -> Result<Spec, JobError> {
+    let kind = JobKind::parse(&record.kind)
+        .ok_or_else(|| JobError::Invalid(invalid("kind", "unknown job kind")))?;
+    Spec::parse(kind, record.spec.as_bytes(), "spec.", limits)
+        .map_err(|e| JobError::Invalid(invalid("spec", &e.problem().detail)))
 }
 
 fn invalid(field: &str, message: &str) -> crate::model::Problems {
@@ -616,7 +665,7 @@ fn compute(
             ]))
         }
         Spec::Simulation(s) => {
-            let result = jobs::simulate(s, ctx.limits, ctx.cancel, ctx.counters)?;
+            let result = ctx.task(|| jobs::simulate(s, ctx.limits, ctx.cancel, ctx.counters))?;
             // The one line is the document itself.
             let document = Bytes::from(serde_json::to_vec(&result).unwrap_or_default());
             emit(0, document.clone());
@@ -911,7 +960,7 @@ async fn delete_job(
         .await
         .map_err(store_error)?;
     if let Some(cancel) = service.running_cancel(&id) {
-        cancel.cancel();
+        cancel.cancel_for(CancelReason::Requested);
     }
     let job = owned_job(service.store(), &id, &who).await?;
     Ok(axum::Json(JobDocument::of(&job)).into_response())

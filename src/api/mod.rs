@@ -14,8 +14,10 @@ mod impact_maps;
 mod jobs;
 mod json;
 mod mesh_stiffness;
+mod metrics;
 pub mod ndjson;
 pub mod negotiate;
+mod pipeline;
 mod principal;
 mod simulations;
 mod state;
@@ -27,7 +29,7 @@ pub use impact_maps::ImpactMapLine;
 pub use jobs::{JobDocument, JobKind, JobList, JobProgress, JobSubmission};
 pub use json::{parse as parse_json, ApiJson};
 pub use principal::Principal;
-pub use state::{AppState, Config};
+pub use state::{AppState, Config, TestHooks};
 pub use sweeps::SweepLine;
 
 use axum::extract::{DefaultBodyLimit, Request, State};
@@ -71,6 +73,7 @@ fn api_router() -> OpenApiRouter<AppState> {
         .merge(mesh_stiffness::router())
         .merge(jobs::router())
         .merge(health::router())
+        .merge(metrics::router())
         .merge(dashboard::router())
 }
 
@@ -84,6 +87,11 @@ pub fn router(state: AppState) -> Router {
     let (routes, _doc) = api_router().split_for_parts();
     let body_limit = state.config().max_body_bytes;
     routes
+        // Inside the router, where the matched route template is known.
+        .route_layer(middleware::from_fn_with_state(
+            state.clone(),
+            metrics::track_latency,
+        ))
         .fallback(not_found)
         // Inside the body limit: it reads the (limited) body to find a cached result.
         .layer(middleware::from_fn_with_state(

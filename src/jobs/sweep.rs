@@ -6,13 +6,12 @@ use std::time::Instant;
 use serde::{Deserialize, Serialize};
 use utoipa::ToSchema;
 
-use super::simulation::{
-    check_initial, run_trajectory, RunSettings, Trajectory, TrajectoryOptions,
-};
+use super::run_settings::request_spec;
+use super::simulation::{check_initial, run_trajectory, Trajectory, TrajectoryOptions};
 use super::{for_each_ordered, Cancel, JobError, Limits, WorkCounters};
 use crate::analysis::{ImpactState, Motion};
 use crate::model::{GearPair, MeshStiffness, Problems};
-use crate::solve::{SolverSettings, SolverStats};
+use crate::solve::SolverStats;
 
 /// The parameter a sweep varies.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, ToSchema)]
@@ -34,6 +33,17 @@ pub enum SweepParameter {
 }
 
 impl SweepParameter {
+    /// Whether the parameter belongs to the (rectangular) stiffness rather than the pair.
+    pub fn is_stiffness_parameter(self) -> bool {
+        matches!(
+            self,
+            SweepParameter::A
+                | SweepParameter::B
+                | SweepParameter::ContactRatio
+                | SweepParameter::StiffnessPhase
+        )
+    }
+
     /// The model with this parameter set to `value` (`None` when the stiffness model has no
     /// such parameter).
     pub fn apply(self, model: &GearPair, value: f64) -> Option<GearPair> {
@@ -80,57 +90,26 @@ pub enum SweepDirection {
     Both,
 }
 
-/// `POST /v1/sweeps`: a bifurcation sweep of one parameter.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, ToSchema)]
-#[serde(default, deny_unknown_fields)]
-pub struct SweepSpec {
-    /// The gear pair at which the other parameters stay; defaults to the paper preset.
-    pub model: GearPair,
-    /// The parameter varied. Default `omega`.
-    pub parameter: SweepParameter,
-    /// First value. Default 0.7.
-    pub start: f64,
-    /// Last value. Default 1.7.
-    pub stop: f64,
-    /// Number of values, evenly spaced with both ends included; ≥ 1. Default 101.
-    pub points: u64,
-    /// Each point starts from the previous point's final state (in sequence) instead of
-    /// from `initial` (in parallel). Default false.
-    pub continuation: bool,
-    /// `up` (default), `down` or `both`.
-    pub direction: SweepDirection,
-    /// Initial state `[x0, v0]` (of every point, or of the first with continuation). Default `[0, 0]`.
-    pub initial: [f64; 2],
-    /// Mesh periods discarded at each point. Default 300.
-    pub transient_periods: u64,
-    /// Mesh periods recorded at each point. Default 64.
-    pub record_periods: u64,
-    /// Largest period period detection looks for; below record_periods. Default 32.
-    pub max_period: u32,
-    /// Return distance for period detection. Default 1e-6.
-    pub period_tolerance: f64,
-    /// The integrator. Default dopri5 at 1e-9.
-    pub solver: SolverSettings,
-}
-
-impl Default for SweepSpec {
-    fn default() -> Self {
-        let rs = RunSettings::default();
-        SweepSpec {
-            model: GearPair::default(),
-            parameter: SweepParameter::Omega,
-            start: 0.7,
-            stop: 1.7,
-            points: 101,
-            continuation: false,
-            direction: SweepDirection::Up,
-            initial: [0.0, 0.0],
-            transient_periods: rs.transient_periods,
-            record_periods: rs.record_periods,
-            max_period: rs.max_period,
-            period_tolerance: rs.period_tolerance,
-            solver: rs.solver,
-        }
+request_spec! {
+    /// `POST /v1/sweeps`: a bifurcation sweep of one parameter.
+    pub struct SweepSpec {
+        /// The gear pair at which the other parameters stay; defaults to the paper preset.
+        pub model: GearPair = GearPair::default(),
+        /// The parameter varied. Default `omega`.
+        pub parameter: SweepParameter = SweepParameter::Omega,
+        /// First value. Default 0.7.
+        pub start: f64 = 0.7,
+        /// Last value. Default 1.7.
+        pub stop: f64 = 1.7,
+        /// Number of values, evenly spaced with both ends included; ≥ 1. Default 101.
+        pub points: u64 = 101,
+        /// Each point starts from the previous point's final state (in sequence) instead of
+        /// from `initial` (in parallel). Default false.
+        pub continuation: bool = false,
+        /// `up` (default), `down` or `both`.
+        pub direction: SweepDirection = SweepDirection::Up,
+        /// Initial state `[x0, v0]` (of every point, or of the first with continuation). Default `[0, 0]`.
+        pub initial: [f64; 2] = [0.0, 0.0],
     }
 }
 
@@ -174,14 +153,10 @@ pub struct SweepSummary {
 }
 
 impl SweepSpec {
-    pub fn run_settings(&self) -> RunSettings {
-        RunSettings {
-            transient_periods: self.transient_periods,
-            record_periods: self.record_periods,
-            max_period: self.max_period,
-            period_tolerance: self.period_tolerance,
-            solver: self.solver,
-        }
+    /// The work of the whole sweep, trajectory-periods.
+    pub fn work(&self) -> u64 {
+        self.total_points()
+            .saturating_mul(self.run_settings().periods())
     }
 
     /// Lines in the stream.
@@ -211,13 +186,10 @@ impl SweepSpec {
         }
     }
 
+    /// The cheap checks (no physics: a `gear_geometry` stiffness is not computed here, so
+    /// this can run on the async side): every field's range, the ends of the sweep on the
+    /// model as given, and the service's limits.
     pub fn validate(&self, limits: &Limits) -> Result<(), JobError> {
-        self.prepare(limits).map(|_| ())
-    }
-
-    /// Validates, then returns the model with a geometry-derived stiffness resolved to its
-    /// fit (the swept stiffness parameters then act on that fit).
-    pub fn prepare(&self, limits: &Limits) -> Result<GearPair, JobError> {
         let mut problems = Problems::default();
         self.model.validate("model", &mut problems);
         check_initial("initial", self.initial, &mut problems);
@@ -225,18 +197,50 @@ impl SweepSpec {
         if self.points == 0 {
             problems.push("points", "must be at least 1");
         }
-        let base = if problems.is_empty() {
-            self.model.resolved()?
-        } else {
-            self.model.clone()
-        };
-        // The valid ranges are intervals, so both ends valid means every point is.
+        // A geometry-derived stiffness is swept on its fit, known only once it is computed
+        // (`prepare`); here only that the fit has the parameter.
+        let on_fit = self.parameter.is_stiffness_parameter()
+            && matches!(self.model.stiffness, MeshStiffness::GearGeometry { .. });
+        if on_fit && !self.model.stiffness.is_piecewise_constant() {
+            problems.push(
+                "parameter",
+                "this parameter belongs to the rectangular stiffness; the gear_geometry stiffness uses its Fourier fit (set fit: rectangular)",
+            );
+        } else if !on_fit && problems.is_empty() {
+            self.check_ends(&self.model, &mut problems);
+        }
+        problems.into_result()?;
+        let rs = self.run_settings();
+        rs.check_limits(limits)?;
+        limits.check(
+            "points",
+            self.total_points(),
+            limits.max_sweep_points,
+            "the number of sweep points",
+        )?;
+        limits.check(
+            "points",
+            self.work(),
+            limits.max_work,
+            "the work (points × periods per point)",
+        )?;
+        limits.check(
+            "points",
+            self.total_points().saturating_mul(self.record_periods),
+            limits.max_output_points,
+            "the Poincaré points of the sweep (points × record_periods)",
+        )
+    }
+
+    /// Both ends of the sweep give valid models of `base` (the valid ranges are intervals,
+    /// so then every point does).
+    fn check_ends(&self, base: &GearPair, problems: &mut Problems) {
         for (field, value) in [("start", self.start), ("stop", self.stop)] {
             if !value.is_finite() {
                 problems.push(field, format!("must be a finite number, got {value}"));
                 continue;
             }
-            match self.parameter.apply(&base, value) {
+            match self.parameter.apply(base, value) {
                 None => {
                     problems.push(
                         "parameter",
@@ -256,21 +260,17 @@ impl SweepSpec {
                 }
             }
         }
+    }
+
+    /// Validates, then returns the model with a geometry-derived stiffness resolved to its
+    /// fit (the one potential-energy computation of the request; the swept stiffness
+    /// parameters then act on that fit). Run it as a task: it may compute.
+    pub fn prepare(&self, limits: &Limits) -> Result<GearPair, JobError> {
+        self.validate(limits)?;
+        let base = self.model.resolved()?;
+        let mut problems = Problems::default();
+        self.check_ends(&base, &mut problems);
         problems.into_result()?;
-        let rs = self.run_settings();
-        rs.check_limits(limits)?;
-        limits.check(
-            "points",
-            self.total_points(),
-            limits.max_sweep_points,
-            "the number of sweep points",
-        )?;
-        limits.check(
-            "points",
-            self.total_points().saturating_mul(rs.periods()),
-            limits.max_work,
-            "the work (points × periods per point)",
-        )?;
         Ok(base)
     }
 }
@@ -301,9 +301,21 @@ pub fn sweep(
     pool: &rayon::ThreadPool,
     cancel: &Cancel,
     counters: &WorkCounters,
+    emit: impl FnMut(SweepPoint) -> ControlFlow<()> + Send,
+) -> Result<SweepSummary, JobError> {
+    let base = super::run_task(pool, cancel, || spec.prepare(limits))?;
+    run_sweep(spec, &base, pool, cancel, counters, emit)
+}
+
+/// Runs a sweep prepared by `SweepSpec::prepare` (whose model is `base`).
+pub fn run_sweep(
+    spec: &SweepSpec,
+    base: &GearPair,
+    pool: &rayon::ThreadPool,
+    cancel: &Cancel,
+    counters: &WorkCounters,
     mut emit: impl FnMut(SweepPoint) -> ControlFlow<()> + Send,
 ) -> Result<SweepSummary, JobError> {
-    let base = spec.prepare(limits)?;
     let started = Instant::now();
     let rs = spec.run_settings();
     let total = spec.total_points();
@@ -314,7 +326,7 @@ pub fn sweep(
             return Err(cancel.error());
         }
         let (value, direction) = spec.value_at(index);
-        let model = spec.parameter.apply(&base, value).expect("validated");
+        let model = spec.parameter.apply(base, value).expect("validated");
         let t = run_trajectory(&model.equation(), &rs, initial, opts, cancel)?;
         counters.add(1, rs.periods());
         Ok(point(index, value, direction, t))
@@ -322,7 +334,8 @@ pub fn sweep(
     if spec.continuation {
         let mut state = spec.initial;
         for index in 0..total {
-            let p = compute(index, state)?;
+            // One point a task, so that the sequence shares the pool with other jobs.
+            let p = super::run_task(pool, cancel, || compute(index, state))?;
             state = if p.motion == Motion::Unbounded {
                 spec.initial
             } else {

@@ -27,7 +27,7 @@ pub use error::StoreError;
 pub use key::{
     service_version, sha256_hex, write_canonical, CanonicalRequest, RESULT_FORMAT_VERSION,
 };
-pub use schema::DB_FILE;
+pub use schema::{DB_FILE, LOCK_FILE};
 pub use timestamp::Timestamp;
 
 use std::collections::HashMap;
@@ -254,6 +254,8 @@ struct Inner {
     requests: Mutex<Option<mpsc::Sender<Request>>>,
     writer: Mutex<Option<std::thread::JoinHandle<()>>>,
     readers: Mutex<Vec<Connection>>,
+    /// Released last (after the writer has stopped), when `Inner` is dropped.
+    _lock: Mutex<Connection>,
 }
 
 impl Drop for Inner {
@@ -320,6 +322,7 @@ impl Store {
     /// usable, that the database is geardyn's and undamaged, and starts the writer.
     pub fn open(config: StoreConfig) -> Result<Store, StoreError> {
         schema::prepare_dir(&config.data_dir)?;
+        let lock = schema::lock_dir(&config.data_dir)?;
         let db = config.data_dir.join(DB_FILE);
         let conn = schema::open_writer(&db, config.max_page_count)?;
         let reader = schema::open_reader(&db)?;
@@ -343,6 +346,7 @@ impl Store {
                 requests: Mutex::new(Some(tx)),
                 writer: Mutex::new(Some(handle)),
                 readers: Mutex::new(vec![reader]),
+                _lock: Mutex::new(lock),
             }),
         })
     }

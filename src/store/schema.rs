@@ -95,6 +95,31 @@ pub fn prepare_dir(dir: &Path) -> Result<(), StoreError> {
     }
 }
 
+/// The lock file beside the database: held by the one process that uses the data directory.
+pub const LOCK_FILE: &str = "geardyn.lock";
+
+/// Takes the data directory for this process: an exclusive transaction on a small SQLite
+/// file, held as long as the returned connection (the OS drops it when the process dies,
+/// `kill -9` included). A second service on the same directory would run the same queued
+/// jobs twice, so it is refused.
+pub fn lock_dir(dir: &Path) -> Result<Connection, StoreError> {
+    let path = dir.join(LOCK_FILE);
+    let sql = |e| StoreError::from_sqlite(e, &path);
+    let conn = Connection::open(&path).map_err(sql)?;
+    // Refused at once rather than after the default wait.
+    conn.busy_timeout(Duration::ZERO).map_err(sql)?;
+    match conn.execute_batch("PRAGMA locking_mode = EXCLUSIVE; BEGIN EXCLUSIVE;") {
+        Ok(()) => Ok(conn),
+        Err(e) if e.sqlite_error_code() == Some(rusqlite::ErrorCode::DatabaseBusy) => {
+            Err(StoreError::DataDir {
+                path: dir.to_path_buf(),
+                reason: "it is in use by another geardyn process".into(),
+            })
+        }
+        Err(e) => Err(sql(e)),
+    }
+}
+
 /// The one read-write connection (the writer thread's): WAL mode, full durability, the
 /// schema created or checked, the file checked for damage.
 pub fn open_writer(db: &Path, max_page_count: Option<u64>) -> Result<Connection, StoreError> {

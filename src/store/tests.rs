@@ -224,6 +224,22 @@ fn a_damaged_page_is_found_at_open() {
 }
 
 #[test]
+fn a_data_dir_in_use_is_refused_until_released() {
+    let tmp = tempfile::tempdir().unwrap();
+    let first = open(tmp.path());
+    let err = Store::open(StoreConfig::new(tmp.path()))
+        .err()
+        .expect("refused");
+    assert!(matches!(err, StoreError::DataDir { .. }), "{err:?}");
+    assert!(
+        err.to_string().contains("in use by another geardyn"),
+        "{err}"
+    );
+    drop(first);
+    let _second = open(tmp.path());
+}
+
+#[test]
 fn another_applications_database_is_refused() {
     let tmp = tempfile::tempdir().unwrap();
     let raw = Connection::open(tmp.path().join(DB_FILE)).unwrap();
