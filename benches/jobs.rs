@@ -158,18 +158,12 @@ fn main() {
         threads,
         Store::open(StoreConfig::new(tmp.path().join("cached"))).unwrap(),
     ));
-    let first = rt.block_on(async {
-        let r = client
-            .post(format!("{cached}/v1/sweeps"))
-            .json(&spec)
-            .send()
-            .await
-            .unwrap();
-        r.bytes().await.unwrap()
-    });
     let mut hits = Vec::new();
+    let mut first = bytes::Bytes::new();
     rt.block_on(async {
-        // The entry is committed a few ms after the stream ends: wait for the first hit.
+        // The entry is committed a few ms after a stream ends (a request racing it computes
+        // and stores again): warm up until two answers in a row are the same bytes.
+        let mut last = bytes::Bytes::new();
         for _ in 0..1000 {
             let r = client
                 .post(format!("{cached}/v1/sweeps"))
@@ -177,11 +171,14 @@ fn main() {
                 .send()
                 .await
                 .unwrap();
-            if r.bytes().await.unwrap() == first {
+            let body = r.bytes().await.unwrap();
+            if body == last {
                 break;
             }
+            last = body;
             tokio::time::sleep(Duration::from_millis(10)).await;
         }
+        first = last;
         for _ in 0..if full { 50 } else { 5 } {
             let started = Instant::now();
             let r = client
