@@ -833,6 +833,10 @@ async fn the_binary_lists_its_settings_checks_health_and_stops_on_sigterm() {
     assert!(!healthcheck(), "nothing listens yet");
     let mut child = std::process::Command::new(exe)
         .env("GEARDYN_ADDR", &addr)
+        .env(
+            "GEARDYN_DATA_DIR",
+            std::env::temp_dir().join(format!("geardyn-test-sigterm-{}", std::process::id())),
+        )
         .env("GEARDYN_THREADS", "1")
         .env("RUST_LOG", "warn")
         .stderr(std::process::Stdio::null())

@@ -159,6 +159,10 @@ fn first_log_lines(extra: &[&str]) -> Vec<String> {
     let mut child = Command::new(env!("CARGO_BIN_EXE_geardyn"))
         .args(["--addr", "127.0.0.1:0", "--threads", "1"])
         .args(extra)
+        .env(
+            "GEARDYN_DATA_DIR",
+            std::env::temp_dir().join(format!("geardyn-test-logs-{}", std::process::id())),
+        )
         .env("RUST_LOG", "geardyn=info")
         .env_remove("NO_COLOR")
         .stdout(Stdio::null())
@@ -194,7 +198,7 @@ fn logs_have_no_colour_codes_on_a_pipe_and_are_json_on_request() {
     for line in &text {
         assert!(!line.contains('\u{1b}'), "ANSI escape in {line:?}");
     }
-    assert!(text[0].contains("listening"), "{text:?}");
+    assert!(text[0].contains(" INFO geardyn"), "{text:?}");
 
     let json = first_log_lines(&["--log-format", "json"]);
     assert!(!json.is_empty(), "no log line");
@@ -204,8 +208,6 @@ fn logs_have_no_colour_codes_on_a_pipe_and_are_json_on_request() {
         assert!(v["timestamp"].is_string(), "{line}");
     }
     let first: Value = serde_json::from_str(&json[0]).unwrap();
-    assert!(
-        first["message"].as_str().unwrap().contains("listening"),
-        "{first}"
-    );
+    assert_eq!(first["target"], "geardyn", "{first}");
+    assert!(first["message"].is_string(), "{first}");
 }

@@ -576,7 +576,12 @@ async fn html_pages_carry_a_csp_of_their_own_inline_code_and_every_response_the_
 }
 
 fn geardyn() -> Command {
-    Command::new(env!("CARGO_BIN_EXE_geardyn"))
+    let mut c = Command::new(env!("CARGO_BIN_EXE_geardyn"));
+    c.env(
+        "GEARDYN_DATA_DIR",
+        std::env::temp_dir().join(format!("geardyn-test-security-{}", std::process::id())),
+    );
+    c
 }
 
 fn keys_add(file: &Path, name: &str, extra: &[&str]) -> std::process::Output {

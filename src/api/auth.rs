@@ -496,7 +496,14 @@ pub(crate) async fn authenticate(
                 name: key.name.clone(),
             }
         }
-        _ => Principal::anonymous(),
+        // Without keys (or on a public route) the caller is anonymous, unless a layer of
+        // the embedding application already said who it is (extensions come only from
+        // server-side code, never from the client).
+        _ => req
+            .extensions()
+            .get::<Principal>()
+            .cloned()
+            .unwrap_or_else(Principal::anonymous),
     };
     let mut slot = QuotaSlot(None);
     if req.method() == Method::POST {

@@ -14,6 +14,7 @@ mod error;
 mod figures;
 mod health;
 mod impact_maps;
+mod jobs;
 mod json;
 mod mesh_stiffness;
 mod metrics;
@@ -31,6 +32,7 @@ pub use continuations::ContinuationLine;
 pub use error::{ApiError, Problem, StreamError, PROBLEM_JSON};
 pub use health::{Health, ServiceStatus, WorkTotals};
 pub use impact_maps::ImpactMapLine;
+pub use jobs::{JobDocument, JobKind, JobList, JobProgress, JobSubmission};
 pub use json::{parse as parse_json, ApiJson};
 pub use parameter_maps::ParameterMapLine;
 pub use principal::Principal;
@@ -67,6 +69,7 @@ impact maps. Errors are `application/problem+json` (RFC 9457)."
         (name = "attractors", description = "Every attractor from many initial states, with basin fractions"),
         (name = "parameter-maps", description = "Motion over a grid of two parameters"),
         (name = "mesh-stiffness", description = "Mesh stiffness from gear geometry"),
+        (name = "jobs", description = "Jobs that outlive their request: stored, resumed after a restart, read back later"),
         (name = "service", description = "Health and this document")
     )
 )]
@@ -82,6 +85,7 @@ fn api_router() -> OpenApiRouter<AppState> {
         .merge(attractors::router())
         .merge(parameter_maps::router())
         .merge(mesh_stiffness::router())
+        .merge(jobs::router())
         .merge(health::router())
         .merge(metrics::router())
         .merge(dashboard::router())
@@ -109,6 +113,11 @@ pub fn router(state: AppState) -> Router {
             metrics::track_latency,
         ))
         .fallback(not_found)
+        // Inside the body limit: it reads the (limited) body to find a cached result.
+        .layer(middleware::from_fn_with_state(
+            state.clone(),
+            jobs::result_cache,
+        ))
         .with_state(state.clone())
         // Layers: the first listed is the outermost.
         .layer(

@@ -190,7 +190,7 @@ async fn attractor_sweep(
 /// whenever a column holds more than `PER_COLUMN` values, so the column stays within its
 /// bound however chaotic the motion). A figure of any sweep thus has at most
 /// `COLUMNS × PER_COLUMN` marks, and the memory it takes is bounded whatever the sweep's size.
-struct BifurcationThinner {
+pub(crate) struct BifurcationThinner {
     total: u64,
     columns: Vec<Option<ThinColumn>>,
 }
@@ -208,7 +208,7 @@ impl BifurcationThinner {
     /// Upper bound of the memory held (columns × values × ~64 bytes, plus one point each).
     const MAX_BYTES: u64 = Self::COLUMNS * (Self::PER_COLUMN as u64 * 64 + 4096);
 
-    fn new(total: u64) -> Self {
+    pub(crate) fn new(total: u64) -> Self {
         let n = total.clamp(1, Self::COLUMNS) as usize;
         BifurcationThinner {
             total: total.max(1),
@@ -216,7 +216,7 @@ impl BifurcationThinner {
         }
     }
 
-    fn add(&mut self, mut p: SweepPoint) {
+    pub(crate) fn add(&mut self, mut p: SweepPoint) {
         let n = self.columns.len() as u64;
         let c = (p.index.min(self.total - 1) * n / self.total) as usize;
         let poincare = std::mem::take(&mut p.poincare);
@@ -248,7 +248,7 @@ impl BifurcationThinner {
     }
 
     /// One point per column and impact state, carrying the kept x values.
-    fn into_points(self) -> Vec<SweepPoint> {
+    pub(crate) fn into_points(self) -> Vec<SweepPoint> {
         let mut out = Vec::new();
         for column in self.columns.into_iter().flatten() {
             let mut by_state: Vec<(Option<ImpactState>, Vec<[f64; 2]>)> = Vec::new();
