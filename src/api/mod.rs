@@ -16,6 +16,7 @@ mod mesh_stiffness;
 mod metrics;
 pub mod ndjson;
 pub mod negotiate;
+mod openapi_clean;
 mod pipeline;
 mod principal;
 mod simulations;
@@ -73,9 +74,12 @@ fn api_router() -> OpenApiRouter<AppState> {
         .merge(dashboard::router())
 }
 
-/// The OpenAPI document (what `gen-openapi` writes and `/openapi.json` serves).
+/// The OpenAPI document (what `gen-openapi` writes and `/openapi.json` serves), rewritten
+/// so that client generators accept it (see `openapi_clean`).
 pub fn openapi_document() -> utoipa::openapi::OpenApi {
-    api_router().into_openapi()
+    let mut doc = api_router().into_openapi();
+    openapi_clean::make_generator_clean(&mut doc);
+    doc
 }
 
 /// The whole service, ready to serve or to test without a server.
