@@ -1,0 +1,157 @@
+from __future__ import annotations
+
+from collections.abc import Mapping
+from typing import TYPE_CHECKING, Any, TypeVar, cast
+from typing_extensions import Self
+
+from attrs import define as _attrs_define
+
+from ..types import UNSET, Unset
+
+if TYPE_CHECKING:
+    from ..models.gear_pair import GearPair
+    from ..models.solver_settings import SolverSettings
+
+
+T = TypeVar("T", bound="SimulationSpec")
+
+
+@_attrs_define
+class SimulationSpec:
+    """`POST /v1/simulations`: one trajectory.
+
+    Attributes:
+        model (GearPair | Unset): The dimensionless gear pair. Every field defaults to the paper preset.
+        initial (list[float] | Unset): Initial state `[x0, v0]` at τ = 0. Default `[0, 0]`.
+        samples_per_period (int | Unset): Time-series / phase-portrait samples per mesh period over the window (0 =
+            none).
+            Default 0. Default: 0.
+        spectrum (bool | Unset): Whether to return the amplitude spectrum of x over the window. Default false. Default:
+            False.
+        lyapunov (bool | Unset): Whether to return the largest Lyapunov exponent. Default false (it is computed anyway
+            to classify a motion that is not periodic). Default: False.
+        transient_periods (int | Unset): Mesh periods integrated and discarded before the recorded window (of every
+            trajectory of the request). Default 300. Default: 300.
+        record_periods (int | Unset): Mesh periods recorded and analysed after the transient (one Poincaré point
+            each). Default 64; ≥ 1. Default: 64.
+        max_period (int | Unset): Largest period (in mesh periods) that period detection looks for; below
+            record_periods. Default 32. Default: 32.
+        period_tolerance (float | Unset): Distance in (x, v) within which a Poincaré point must return for a period to
+            count. Default 1e-6. Default: 1e-06.
+        solver (SolverSettings | Unset): The integrator and its tolerances.
+    """
+
+    model: GearPair | Unset = UNSET
+    initial: list[float] | Unset = UNSET
+    samples_per_period: int | Unset = 0
+    spectrum: bool | Unset = False
+    lyapunov: bool | Unset = False
+    transient_periods: int | Unset = 300
+    record_periods: int | Unset = 64
+    max_period: int | Unset = 32
+    period_tolerance: float | Unset = 1e-06
+    solver: SolverSettings | Unset = UNSET
+
+    def to_dict(self) -> dict[str, Any]:
+        model: dict[str, Any] | Unset = UNSET
+        if not isinstance(self.model, Unset):
+            model = self.model.to_dict()
+
+        initial: list[float] | Unset = UNSET
+        if not isinstance(self.initial, Unset):
+            initial = self.initial
+
+        samples_per_period = self.samples_per_period
+
+        spectrum = self.spectrum
+
+        lyapunov = self.lyapunov
+
+        transient_periods = self.transient_periods
+
+        record_periods = self.record_periods
+
+        max_period = self.max_period
+
+        period_tolerance = self.period_tolerance
+
+        solver: dict[str, Any] | Unset = UNSET
+        if not isinstance(self.solver, Unset):
+            solver = self.solver.to_dict()
+
+        field_dict: dict[str, Any] = {}
+
+        field_dict.update({})
+        if model is not UNSET:
+            field_dict["model"] = model
+        if initial is not UNSET:
+            field_dict["initial"] = initial
+        if samples_per_period is not UNSET:
+            field_dict["samples_per_period"] = samples_per_period
+        if spectrum is not UNSET:
+            field_dict["spectrum"] = spectrum
+        if lyapunov is not UNSET:
+            field_dict["lyapunov"] = lyapunov
+        if transient_periods is not UNSET:
+            field_dict["transient_periods"] = transient_periods
+        if record_periods is not UNSET:
+            field_dict["record_periods"] = record_periods
+        if max_period is not UNSET:
+            field_dict["max_period"] = max_period
+        if period_tolerance is not UNSET:
+            field_dict["period_tolerance"] = period_tolerance
+        if solver is not UNSET:
+            field_dict["solver"] = solver
+
+        return field_dict
+
+    @classmethod
+    def from_dict(cls, src_dict: Mapping[str, Any]) -> Self:
+        from ..models.gear_pair import GearPair
+        from ..models.solver_settings import SolverSettings
+
+        d = dict(src_dict)
+        _model = d.pop("model", UNSET)
+        model: GearPair | Unset
+        if isinstance(_model, Unset):
+            model = UNSET
+        else:
+            model = GearPair.from_dict(_model)
+
+        initial = cast(list[float], d.pop("initial", UNSET))
+
+        samples_per_period = d.pop("samples_per_period", UNSET)
+
+        spectrum = d.pop("spectrum", UNSET)
+
+        lyapunov = d.pop("lyapunov", UNSET)
+
+        transient_periods = d.pop("transient_periods", UNSET)
+
+        record_periods = d.pop("record_periods", UNSET)
+
+        max_period = d.pop("max_period", UNSET)
+
+        period_tolerance = d.pop("period_tolerance", UNSET)
+
+        _solver = d.pop("solver", UNSET)
+        solver: SolverSettings | Unset
+        if isinstance(_solver, Unset):
+            solver = UNSET
+        else:
+            solver = SolverSettings.from_dict(_solver)
+
+        simulation_spec = cls(
+            model=model,
+            initial=initial,
+            samples_per_period=samples_per_period,
+            spectrum=spectrum,
+            lyapunov=lyapunov,
+            transient_periods=transient_periods,
+            record_periods=record_periods,
+            max_period=max_period,
+            period_tolerance=period_tolerance,
+            solver=solver,
+        )
+
+        return simulation_spec
