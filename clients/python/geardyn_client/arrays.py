@@ -76,7 +76,8 @@ def spectrum(result: Any) -> Spectrum:
 class SweepArrays:
     """A sweep as arrays: one entry per point (`value`, `period`, `impact`, `x_min`, `x_max`,
     `lyapunov`), and the bifurcation diagram's scatter (`diagram_value` against
-    `diagram_x`, `diagram_v`: every Poincaré point of every point)."""
+    `diagram_x`, `diagram_v`: every Poincaré point of every point, `diagram_impact` the
+    impact code of the point it belongs to)."""
 
     value: np.ndarray
     direction: list[str]
@@ -88,6 +89,7 @@ class SweepArrays:
     diagram_value: np.ndarray
     diagram_x: np.ndarray
     diagram_v: np.ndarray
+    diagram_impact: np.ndarray
 
 
 def sweep_arrays(lines: Iterable[Any]) -> SweepArrays:
@@ -112,6 +114,9 @@ def sweep_arrays(lines: Iterable[Any]) -> SweepArrays:
         diagram_value=np.array(dv, dtype=float),
         diagram_x=np.array(dx, dtype=float),
         diagram_v=np.array(dvv, dtype=float),
+        diagram_impact=np.repeat(
+            np.array([impact_code(p.impact) for p in points], dtype=int), [len(p.poincare) for p in points]
+        ),
     )
 
 

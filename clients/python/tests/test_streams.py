@@ -36,7 +36,9 @@ def test_sweep_read_line_by_line(gd):
     assert p.poincare == sim.poincare
     a = arrays.sweep_arrays(points + [done])
     assert a.value.shape == (5,) and a.period[0] == 2
-    assert len(a.diagram_value) == sum(len(q.poincare) for q in points)
+    assert len(a.diagram_value) == len(a.diagram_impact) == sum(len(q.poincare) for q in points)
+    assert a.diagram_x[0] == points[0].poincare[0][0] and a.diagram_value[-1] == points[-1].value
+    assert a.diagram_impact[-1] == arrays.impact_code(points[-1].impact)
 
 
 def test_abandoned_sweep_is_cancelled_by_the_service(gd):
