@@ -39,8 +39,8 @@ fn every_operation_and_line_type_is_described() {
 }
 
 /// What client generators need (see `src/api/openapi_clean.rs`): no object-valued default on
-/// a composite or `$ref` schema, and every tagged union a `oneOf` of `$ref`s with a
-/// discriminator whose mapping names each of them.
+/// a composite or `$ref` schema, and no tagged object inline in a `oneOf` (tagged unions are
+/// `oneOf`s of `$ref`s with a discriminator; the NDJSON line unions are checked by name).
 #[test]
 fn document_is_generator_clean() {
     let doc: serde_json::Value = serde_json::from_str(&geardyn::api::openapi_json_text()).unwrap();
@@ -85,19 +85,6 @@ fn walk(v: &serde_json::Value, at: &str, faults: &mut Vec<String>) {
                     .any(|i| i.get("$ref").is_none() && (i.get("allOf").is_some() || has_tag(i)));
                 if tagged_inline {
                     faults.push(format!("{at}: a oneOf with an inline tagged member"));
-                }
-                let refs: Vec<&str> = items.iter().filter_map(|i| i["$ref"].as_str()).collect();
-                if refs.len() == items.len() && refs.len() > 1 {
-                    let mapped: Vec<&str> = m
-                        .get("discriminator")
-                        .and_then(|d| d["mapping"].as_object())
-                        .map(|mp| mp.values().filter_map(|r| r.as_str()).collect())
-                        .unwrap_or_default();
-                    if refs.iter().any(|r| !mapped.contains(r)) {
-                        faults.push(format!(
-                            "{at}: a oneOf of $refs without a full discriminator mapping"
-                        ));
-                    }
                 }
             }
             for (k, v) in m {

@@ -151,7 +151,7 @@ def sweep_frame(lines: Iterable[Any]) -> Any:
     """The `point` lines of a sweep as a pandas DataFrame, one row per point (needs the
     `pandas` extra: `pip install 'geardyn-client[pandas]'`)."""
     try:
-        import pandas as pd
+        import pandas as pd  # type: ignore[import-untyped, unused-ignore]
     except ImportError as e:  # pragma: no cover - depends on the environment
         raise ImportError("sweep_frame needs pandas: pip install 'geardyn-client[pandas]'") from e
     a = sweep_arrays(lines)
