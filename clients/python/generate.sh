@@ -23,8 +23,8 @@ PKG="$HERE/geardyn_client"
 CHECK=0
 [ "${1:-}" = "--check" ] && CHECK=1
 
-if ! "$VENV/bin/pip" show openapi-python-client 2>/dev/null | grep -q "^Version: $OPC_VERSION\$" \
-   || ! "$VENV/bin/pip" show ruff 2>/dev/null | grep -q "^Version: $RUFF_VERSION\$"; then
+INSTALLED=$("$VENV/bin/python" -c 'from importlib.metadata import version as v; print(v("openapi-python-client"), v("ruff"))' 2>/dev/null || true)
+if [ "$INSTALLED" != "$OPC_VERSION $RUFF_VERSION" ]; then
     python3 -m venv "$VENV"
     "$VENV/bin/pip" install --quiet --disable-pip-version-check \
         "openapi-python-client==$OPC_VERSION" "ruff==$RUFF_VERSION"
