@@ -21,6 +21,7 @@ mod metrics;
 pub mod ndjson;
 pub mod negotiate;
 mod parameter_maps;
+mod openapi_clean;
 mod pipeline;
 mod principal;
 pub mod security_headers;
@@ -91,10 +92,12 @@ fn api_router() -> OpenApiRouter<AppState> {
         .merge(dashboard::router())
 }
 
-/// The OpenAPI document (what `gen-openapi` writes and `/openapi.json` serves).
+/// The OpenAPI document (what `gen-openapi` writes and `/openapi.json` serves), rewritten
+/// so that client generators accept it (see `openapi_clean`).
 pub fn openapi_document() -> utoipa::openapi::OpenApi {
     let mut doc = api_router().into_openapi();
     auth::describe_in_openapi(&mut doc);
+    openapi_clean::make_generator_clean(&mut doc);
     doc
 }
 

@@ -1,0 +1,119 @@
+from __future__ import annotations
+
+from collections.abc import Mapping
+from typing import TYPE_CHECKING, Any, TypeVar, cast
+from typing_extensions import Self
+
+from attrs import define as _attrs_define
+from attrs import field as _attrs_field
+
+from ..types import UNSET, Unset
+
+if TYPE_CHECKING:
+    from ..models.attractor_stats import AttractorStats
+    from ..models.found_attractor import FoundAttractor
+
+
+T = TypeVar("T", bound="AttractorsResult")
+
+
+@_attrs_define
+class AttractorsResult:
+    """The attractors of one model.
+
+    Attributes:
+        attractors (list[FoundAttractor]): Every attractor reached, by id.
+        initial_states (int): Initial states followed (grid nodes, samples or cells).
+        stats (AttractorStats): Work counters of an attractor search.
+        sink_fraction (float | None | Unset): Cell mapping: fraction of cells whose images leave the cell space (not
+            counted in
+            the basin fractions). Absent for the direct method.
+    """
+
+    attractors: list[FoundAttractor]
+    initial_states: int
+    stats: AttractorStats
+    sink_fraction: float | None | Unset = UNSET
+    additional_properties: dict[str, Any] = _attrs_field(init=False, factory=dict)
+
+    def to_dict(self) -> dict[str, Any]:
+        attractors = []
+        for attractors_item_data in self.attractors:
+            attractors_item = attractors_item_data.to_dict()
+            attractors.append(attractors_item)
+
+        initial_states = self.initial_states
+
+        stats = self.stats.to_dict()
+
+        sink_fraction: float | None | Unset
+        if isinstance(self.sink_fraction, Unset):
+            sink_fraction = UNSET
+        else:
+            sink_fraction = self.sink_fraction
+
+        field_dict: dict[str, Any] = {}
+        field_dict.update(self.additional_properties)
+        field_dict.update(
+            {
+                "attractors": attractors,
+                "initial_states": initial_states,
+                "stats": stats,
+            }
+        )
+        if sink_fraction is not UNSET:
+            field_dict["sink_fraction"] = sink_fraction
+
+        return field_dict
+
+    @classmethod
+    def from_dict(cls, src_dict: Mapping[str, Any]) -> Self:
+        from ..models.attractor_stats import AttractorStats
+        from ..models.found_attractor import FoundAttractor
+
+        d = dict(src_dict)
+        attractors = []
+        _attractors = d.pop("attractors")
+        for attractors_item_data in _attractors:
+            attractors_item = FoundAttractor.from_dict(attractors_item_data)
+
+            attractors.append(attractors_item)
+
+        initial_states = d.pop("initial_states")
+
+        stats = AttractorStats.from_dict(d.pop("stats"))
+
+        def _parse_sink_fraction(data: object) -> float | None | Unset:
+            if data is None:
+                return data
+            if isinstance(data, Unset):
+                return data
+            return cast("float | None | Unset", data)
+
+        sink_fraction = _parse_sink_fraction(d.pop("sink_fraction", UNSET))
+
+        attractors_result = cls(
+            attractors=attractors,
+            initial_states=initial_states,
+            stats=stats,
+            sink_fraction=sink_fraction,
+        )
+
+        attractors_result.additional_properties = d
+        return attractors_result
+
+    @property
+    def additional_keys(self) -> list[str]:
+        return list(self.additional_properties.keys())
+
+    def __getitem__(self, key: str) -> Any:
+        return self.additional_properties[key]
+
+    def __setitem__(self, key: str, value: Any) -> None:
+        self.additional_properties[key] = value
+
+    def __delitem__(self, key: str) -> None:
+        del self.additional_properties[key]
+
+    def __contains__(self, key: str) -> bool:
+        return key in self.additional_properties

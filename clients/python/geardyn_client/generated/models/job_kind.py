@@ -1,0 +1,17 @@
+from __future__ import annotations
+
+from typing import Literal
+
+JobKind = Literal["impact-map", "simulation", "sweep"]
+
+JOB_KIND_VALUES: set[JobKind] = {
+    "impact-map",
+    "simulation",
+    "sweep",
+}
+
+
+def check_job_kind(value: str) -> JobKind:
+    if value in JOB_KIND_VALUES:
+        return value
+    raise TypeError(f"Unexpected value {value!r}. Expected one of {JOB_KIND_VALUES!r}")

@@ -1,0 +1,203 @@
+from __future__ import annotations
+
+from collections.abc import Mapping
+from typing import TYPE_CHECKING, Any, TypeVar, cast
+from typing_extensions import Self
+
+from attrs import define as _attrs_define
+
+from ..models.map_figure import MapFigure, check_map_figure
+from ..types import UNSET, Unset
+
+if TYPE_CHECKING:
+    from ..models.gear_pair import GearPair
+    from ..models.map_axis import MapAxis
+    from ..models.solver_settings import SolverSettings
+
+
+T = TypeVar("T", bound="ParameterMapSpec")
+
+
+@_attrs_define
+class ParameterMapSpec:
+    """`POST /v1/parameter-maps`: motion over a grid of two parameters.
+
+    Attributes:
+        model (GearPair | Unset): The dimensionless gear pair. Every field defaults to the paper preset.
+        x_parameter (MapAxis | Unset): One axis of a parameter map.
+        y_parameter (MapAxis | Unset): One axis of a parameter map.
+        initial (list[float] | Unset): Initial state `[x0, v0]` of every node (with continuation: of each row's first
+            node). Default `[0, 0]`.
+        continuation (bool | Unset): Each node of a row starts from the final state of its neighbour at the previous x
+            value (rows then run one task each, in parallel with each other). Default false. Default: False.
+        figure (MapFigure | Unset): What the SVG heat map shows. Default: 'period'.
+        transient_periods (int | Unset): Mesh periods integrated and discarded before the recorded window (of every
+            trajectory of the request). Default 300. Default: 300.
+        max_transient_periods (int | Unset): Longest transient (mesh periods) a run is extended to when its Poincaré
+            points
+            are converging geometrically to a cycle that is not yet verified to
+            period_tolerance: the run continues until the cycle is verified instead of
+            being labelled aperiodic. Values at or below transient_periods mean no
+            extension. Default 3000; max_transient_periods + record_periods is bounded by
+            the service's limit on periods per trajectory (`--max-periods`). Default: 3000.
+        record_periods (int | Unset): Mesh periods recorded and analysed after the transient (one Poincaré point
+            each). Default 64; ≥ 1. Default: 64.
+        max_period (int | Unset): Largest period (in mesh periods) that period detection looks for; below
+            record_periods. Default 32. Default: 32.
+        period_tolerance (float | Unset): Distance in (x, v) within which a Poincaré point must return for a period to
+            count. Default 1e-6. Default: 1e-06.
+        solver (SolverSettings | Unset): The integrator and its tolerances.
+    """
+
+    model: GearPair | Unset = UNSET
+    x_parameter: MapAxis | Unset = UNSET
+    y_parameter: MapAxis | Unset = UNSET
+    initial: list[float] | Unset = UNSET
+    continuation: bool | Unset = False
+    figure: MapFigure | Unset = "period"
+    transient_periods: int | Unset = 300
+    max_transient_periods: int | Unset = 3000
+    record_periods: int | Unset = 64
+    max_period: int | Unset = 32
+    period_tolerance: float | Unset = 1e-06
+    solver: SolverSettings | Unset = UNSET
+
+    def to_dict(self) -> dict[str, Any]:
+        model: dict[str, Any] | Unset = UNSET
+        if not isinstance(self.model, Unset):
+            model = self.model.to_dict()
+
+        x_parameter: dict[str, Any] | Unset = UNSET
+        if not isinstance(self.x_parameter, Unset):
+            x_parameter = self.x_parameter.to_dict()
+
+        y_parameter: dict[str, Any] | Unset = UNSET
+        if not isinstance(self.y_parameter, Unset):
+            y_parameter = self.y_parameter.to_dict()
+
+        initial: list[float] | Unset = UNSET
+        if not isinstance(self.initial, Unset):
+            initial = self.initial
+
+        continuation = self.continuation
+
+        figure: str | Unset = UNSET
+        if not isinstance(self.figure, Unset):
+            figure = self.figure
+
+        transient_periods = self.transient_periods
+
+        max_transient_periods = self.max_transient_periods
+
+        record_periods = self.record_periods
+
+        max_period = self.max_period
+
+        period_tolerance = self.period_tolerance
+
+        solver: dict[str, Any] | Unset = UNSET
+        if not isinstance(self.solver, Unset):
+            solver = self.solver.to_dict()
+
+        field_dict: dict[str, Any] = {}
+
+        field_dict.update({})
+        if model is not UNSET:
+            field_dict["model"] = model
+        if x_parameter is not UNSET:
+            field_dict["x_parameter"] = x_parameter
+        if y_parameter is not UNSET:
+            field_dict["y_parameter"] = y_parameter
+        if initial is not UNSET:
+            field_dict["initial"] = initial
+        if continuation is not UNSET:
+            field_dict["continuation"] = continuation
+        if figure is not UNSET:
+            field_dict["figure"] = figure
+        if transient_periods is not UNSET:
+            field_dict["transient_periods"] = transient_periods
+        if max_transient_periods is not UNSET:
+            field_dict["max_transient_periods"] = max_transient_periods
+        if record_periods is not UNSET:
+            field_dict["record_periods"] = record_periods
+        if max_period is not UNSET:
+            field_dict["max_period"] = max_period
+        if period_tolerance is not UNSET:
+            field_dict["period_tolerance"] = period_tolerance
+        if solver is not UNSET:
+            field_dict["solver"] = solver
+
+        return field_dict
+
+    @classmethod
+    def from_dict(cls, src_dict: Mapping[str, Any]) -> Self:
+        from ..models.gear_pair import GearPair
+        from ..models.map_axis import MapAxis
+        from ..models.solver_settings import SolverSettings
+
+        d = dict(src_dict)
+        _model = d.pop("model", UNSET)
+        model: GearPair | Unset
+        if isinstance(_model, Unset):
+            model = UNSET
+        else:
+            model = GearPair.from_dict(_model)
+
+        _x_parameter = d.pop("x_parameter", UNSET)
+        x_parameter: MapAxis | Unset
+        if isinstance(_x_parameter, Unset):
+            x_parameter = UNSET
+        else:
+            x_parameter = MapAxis.from_dict(_x_parameter)
+
+        _y_parameter = d.pop("y_parameter", UNSET)
+        y_parameter: MapAxis | Unset
+        if isinstance(_y_parameter, Unset):
+            y_parameter = UNSET
+        else:
+            y_parameter = MapAxis.from_dict(_y_parameter)
+
+        initial = cast(list[float], d.pop("initial", UNSET))
+
+        continuation = d.pop("continuation", UNSET)
+
+        _figure = d.pop("figure", UNSET)
+        figure: MapFigure | Unset
+        if isinstance(_figure, Unset):
+            figure = UNSET
+        else:
+            figure = check_map_figure(_figure)
+
+        transient_periods = d.pop("transient_periods", UNSET)
+
+        max_transient_periods = d.pop("max_transient_periods", UNSET)
+
+        record_periods = d.pop("record_periods", UNSET)
+
+        max_period = d.pop("max_period", UNSET)
+
+        period_tolerance = d.pop("period_tolerance", UNSET)
+
+        _solver = d.pop("solver", UNSET)
+        solver: SolverSettings | Unset
+        if isinstance(_solver, Unset):
+            solver = UNSET
+        else:
+            solver = SolverSettings.from_dict(_solver)
+
+        parameter_map_spec = cls(
+            model=model,
+            x_parameter=x_parameter,
+            y_parameter=y_parameter,
+            initial=initial,
+            continuation=continuation,
+            figure=figure,
+            transient_periods=transient_periods,
+            max_transient_periods=max_transient_periods,
+            record_periods=record_periods,
+            max_period=max_period,
+            period_tolerance=period_tolerance,
+            solver=solver,
+        )
+
+        return parameter_map_spec
