@@ -175,7 +175,7 @@ fn main() {
     let mut ratios = Vec::new();
     let (mut best_new, mut best_old) = (f64::INFINITY, f64::INFINITY);
     for rep in 0..reps {
-        let mut run = |new: bool| {
+        let run = |new: bool| {
             let t0 = Instant::now();
             let n = if new {
                 scheduled_sweep(&pool, &spec)
