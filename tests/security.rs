@@ -789,3 +789,133 @@ fn the_document_asks_for_the_key_exactly_where_the_service_does() {
         }
     }
 }
+
+/// A keyed service with a job store in `dir`.
+async fn start_with_store(config: Config, dir: &Path) -> Server {
+    let state = AppState::new(config).expect("pool");
+    let store = geardyn::store::Store::open(geardyn::store::StoreConfig::new(dir)).expect("store");
+    state.attach_store(store).expect("attached");
+    let listener = tokio::net::TcpListener::bind("127.0.0.1:0").await.unwrap();
+    let addr = listener.local_addr().unwrap();
+    let app = geardyn::app(state);
+    tokio::spawn(async move { axum::serve(listener, app).await.unwrap() });
+    Server {
+        base: format!("http://{addr}"),
+        client: reqwest::Client::new(),
+    }
+}
+
+#[tokio::test(flavor = "multi_thread", worker_threads = 2)]
+async fn another_keys_job_is_404_on_every_job_route_and_lists_are_per_key() {
+    let dir = tempfile::tempdir().unwrap();
+    let s = start_with_store(keyed(None, None), dir.path()).await;
+    let submit = |key: &'static str, transient: u64| {
+        let s = &s;
+        async move {
+            let body = json!({"kind": "simulation", "spec": {"transient_periods": transient,
+                              "record_periods": 8, "max_period": 4}});
+            let r = s.request("POST", "/v1/jobs", Some(key), Some(&body)).await;
+            assert_eq!(r.status(), 202);
+            r.json::<Value>().await.unwrap()["id"]
+                .as_str()
+                .unwrap()
+                .to_string()
+        }
+    };
+    let a1 = submit(KEY_A, 20).await;
+    let a2 = submit(KEY_A, 21).await;
+    let b = submit(KEY_B, 22).await;
+    // Every job route of lab-b's job is 404 for lab-a, as for an id that does not exist.
+    for (method, path) in [
+        ("GET", format!("/v1/jobs/{b}")),
+        ("GET", format!("/v1/jobs/{b}/result")),
+        ("DELETE", format!("/v1/jobs/{b}")),
+    ] {
+        let r = s.request(method, &path, Some(KEY_A), None).await;
+        assert_eq!(r.status(), 404, "{method} {path}");
+        assert_eq!(header(&r, "content-type"), "application/problem+json");
+    }
+    // The owner sees it (and it was not deleted by the other key's DELETE).
+    let r = s
+        .request("GET", &format!("/v1/jobs/{b}"), Some(KEY_B), None)
+        .await;
+    assert_eq!(r.status(), 200);
+    // Each list holds the caller's jobs only, newest first.
+    let ids = |v: Value| -> Vec<String> {
+        v["jobs"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .map(|j| j["id"].as_str().unwrap().to_string())
+            .collect()
+    };
+    let r = s.request("GET", "/v1/jobs", Some(KEY_A), None).await;
+    assert_eq!(r.status(), 200);
+    assert_eq!(ids(r.json().await.unwrap()), vec![a2, a1]);
+    let r = s.request("GET", "/v1/jobs", Some(KEY_B), None).await;
+    assert_eq!(ids(r.json().await.unwrap()), vec![b]);
+    // Without a key: 401, not an empty list.
+    let r = s.request("GET", "/v1/jobs", None, None).await;
+    assert_eq!(r.status(), 401);
+}
+
+#[tokio::test(flavor = "multi_thread", worker_threads = 2)]
+async fn an_asynchronous_job_holds_its_keys_concurrency_slot_until_it_ends() {
+    let dir = tempfile::tempdir().unwrap();
+    let s = start_with_store(keyed(Some(1), None), dir.path()).await;
+    // A long job for lab-a (one slot): answered 202 at once, and still running after.
+    let body = json!({"kind": "sweep", "spec": long_sweep()});
+    let r = s
+        .request("POST", "/v1/jobs", Some(KEY_A), Some(&body))
+        .await;
+    assert_eq!(r.status(), 202);
+    let id = r.json::<Value>().await.unwrap()["id"]
+        .as_str()
+        .unwrap()
+        .to_string();
+    // While it runs, a second submission of lab-a is over its quota; lab-b is not limited.
+    let r = s
+        .request(
+            "POST",
+            "/v1/simulations",
+            Some(KEY_A),
+            Some(&small_simulation()),
+        )
+        .await;
+    assert_eq!(r.status(), 429);
+    assert_eq!(header(&r, "retry-after"), "7");
+    let r = s
+        .request(
+            "POST",
+            "/v1/simulations",
+            Some(KEY_B),
+            Some(&small_simulation()),
+        )
+        .await;
+    assert_eq!(r.status(), 200);
+    // Cancelling the job frees the slot.
+    let r = s
+        .request("DELETE", &format!("/v1/jobs/{id}"), Some(KEY_A), None)
+        .await;
+    assert!(r.status().is_success(), "{}", r.status());
+    let deadline = std::time::Instant::now() + Duration::from_secs(30);
+    loop {
+        let r = s
+            .request(
+                "POST",
+                "/v1/simulations",
+                Some(KEY_A),
+                Some(&small_simulation()),
+            )
+            .await;
+        if r.status() == 200 {
+            break;
+        }
+        assert_eq!(r.status(), 429);
+        assert!(
+            std::time::Instant::now() < deadline,
+            "the slot was not freed"
+        );
+        tokio::time::sleep(Duration::from_millis(50)).await;
+    }
+}

@@ -6,7 +6,9 @@
 //! No physics here: the job kinds' own functions in `jobs` compute, this file stores their
 //! lines and renderings.
 
+use super::auth::QuotaSlot;
 use super::sweeps::BifurcationThinner;
+use axum::Extension;
 use std::collections::HashMap;
 use std::convert::Infallible;
 use std::ops::ControlFlow;
@@ -408,8 +410,10 @@ async fn owned_job(store: &Store, id: &str, who: &Principal) -> Result<JobRecord
 /// of those running.
 pub struct JobService {
     store: Store,
-    queue: mpsc::UnboundedSender<String>,
-    queue_rx: Mutex<Option<mpsc::UnboundedReceiver<String>>>,
+    /// Job ids to run, each with the per-key quota slot it holds until it ends (none for a
+    /// job resumed after a restart).
+    queue: mpsc::UnboundedSender<(String, Option<QuotaSlot>)>,
+    queue_rx: Mutex<Option<mpsc::UnboundedReceiver<(String, Option<QuotaSlot>)>>>,
     running: Mutex<HashMap<String, jobs::Cancel>>,
 }
 
@@ -443,7 +447,7 @@ impl JobService {
 pub(crate) fn start(state: &AppState, service: &Arc<JobService>) -> Result<usize, StoreError> {
     let unfinished = service.store.unfinished_jobs()?;
     for j in &unfinished {
-        let _ = service.queue.send(j.id.clone());
+        let _ = service.queue.send((j.id.clone(), None));
     }
     let rx = service
         .queue_rx
@@ -461,12 +465,12 @@ pub(crate) fn start(state: &AppState, service: &Arc<JobService>) -> Result<usize
 async fn dispatch(
     state: AppState,
     service: Arc<JobService>,
-    mut queue: mpsc::UnboundedReceiver<String>,
+    mut queue: mpsc::UnboundedReceiver<(String, Option<QuotaSlot>)>,
 ) {
     let slots = Arc::new(Semaphore::new(
         (state.config().max_concurrent_jobs / 2).max(1),
     ));
-    while let Some(id) = queue.recv().await {
+    while let Some((id, quota_slot)) = queue.recv().await {
         let Ok(slot) = slots.clone().acquire_owned().await else {
             return;
         };
@@ -502,6 +506,8 @@ async fn dispatch(
         tokio::spawn(async move {
             let _ = done.await;
             drop(slot);
+            // The key's concurrency quota counts the job until it has ended.
+            drop(quota_slot);
         });
     }
 }
@@ -797,6 +803,7 @@ fn idempotency_key(headers: &HeaderMap) -> Result<Option<String>, ApiError> {
 async fn create_job(
     State(state): State<AppState>,
     who: Principal,
+    quota_slot: Option<Extension<QuotaSlot>>,
     headers: HeaderMap,
     super::json::ApiJson(submission): super::json::ApiJson<JobSubmission>,
 ) -> Result<Response, Response> {
@@ -845,7 +852,9 @@ async fn create_job(
         Created::Existing(j) => (StatusCode::OK, j),
     };
     if matches!(created, Created::New(_)) && !record.status.is_terminal() {
-        let _ = service.queue.send(record.id.clone());
+        let _ = service
+            .queue
+            .send((record.id.clone(), quota_slot.map(|Extension(s)| s)));
     }
     let location = format!("/v1/jobs/{}", record.id);
     Ok((
