@@ -406,14 +406,17 @@ async fn owned_job(store: &Store, id: &str, who: &Principal) -> Result<JobRecord
 
 // ---- the service ----
 
+/// A job id to run, with the per-key quota slot it holds until it ends.
+type QueuedJob = (String, Option<QuotaSlot>);
+
 /// The jobs side of the service: the store, the queue of jobs to run and the cancel handles
 /// of those running.
 pub struct JobService {
     store: Store,
     /// Job ids to run, each with the per-key quota slot it holds until it ends (none for a
     /// job resumed after a restart).
-    queue: mpsc::UnboundedSender<(String, Option<QuotaSlot>)>,
-    queue_rx: Mutex<Option<mpsc::UnboundedReceiver<(String, Option<QuotaSlot>)>>>,
+    queue: mpsc::UnboundedSender<QueuedJob>,
+    queue_rx: Mutex<Option<mpsc::UnboundedReceiver<QueuedJob>>>,
     running: Mutex<HashMap<String, jobs::Cancel>>,
 }
 
@@ -465,7 +468,7 @@ pub(crate) fn start(state: &AppState, service: &Arc<JobService>) -> Result<usize
 async fn dispatch(
     state: AppState,
     service: Arc<JobService>,
-    mut queue: mpsc::UnboundedReceiver<(String, Option<QuotaSlot>)>,
+    mut queue: mpsc::UnboundedReceiver<QueuedJob>,
 ) {
     let slots = Arc::new(Semaphore::new(
         (state.config().max_concurrent_jobs / 2).max(1),

@@ -4,14 +4,13 @@
 //! on a pool thread. Every computation of a job is a *task* on the shared rayon pool:
 //! `for_each_ordered` for parallel work delivered in index order, `run_task` for one
 //! sequential step. Tasks enter the pool's global FIFO queue, and each job keeps at most
-//! `window` tasks in flight, so the queue holds a few tasks of every running job, in the
-//! order they were submitted: the pool's threads go round the jobs (round-robin), and a short
-//! job admitted while a long one runs waits for about one task of each running job, not for
-//! the long job to finish.
+//! `window` tasks in flight (one per pool thread), in the order they were submitted: the
+//! pool's threads go round the jobs (round-robin), and a short job admitted while a long one
+//! runs waits for about one running task, not for the long job to finish.
 //!
 //! The driver delivers results (`emit`) itself. When a job's consumer is slow, `emit` blocks
-//! the driver, which then submits no more tasks: the job pauses with at most `window`
-//! results waiting to be delivered (the reorder window), and no pool thread ever waits on a
+//! the driver, which then submits no more tasks: the job pauses with at most
+//! `reorder_window` results waiting to be delivered, and no pool thread ever waits on a
 //! client. A panic in a task is caught on the pool and reported as an error of its job.
 
 use std::collections::BTreeMap;
@@ -21,13 +20,25 @@ use std::sync::mpsc;
 
 use super::{Cancel, CancelReason, JobError};
 
-/// Tasks of one job in flight (queued or running) at once, per pool thread. Two keep every
-/// thread busy while the driver hands out the next task, and bound the reorder buffer.
-pub const WINDOW_PER_THREAD: usize = 2;
+/// Tasks of one job in flight (queued or running) at once, per pool thread. One: a job
+/// keeps no tasks waiting in the queue, so a task of another job submitted meanwhile is
+/// next when a thread frees, and waits at most for one running task. The driver hands out
+/// the next task as soon as one ends (a few µs against tasks of milliseconds).
+pub const WINDOW_PER_THREAD: usize = 1;
+
+/// Results of one job that may wait for delivery, per pool thread: more than the tasks in
+/// flight, so that one slow task (a chaotic point, run twice) does not leave threads idle
+/// while its successors wait for it, yet a bounded buffer.
+pub const REORDER_PER_THREAD: usize = 8;
 
 /// The most tasks one job has in flight on `pool`.
 pub fn window(pool: &rayon::ThreadPool) -> usize {
     WINDOW_PER_THREAD * pool.current_num_threads().max(1)
+}
+
+/// The most results of one job computed ahead of its next undelivered index.
+pub fn reorder_window(pool: &rayon::ThreadPool) -> usize {
+    REORDER_PER_THREAD * pool.current_num_threads().max(1)
 }
 
 /// The message of a caught panic.
@@ -55,7 +66,7 @@ fn catching<T>(f: impl FnOnce() -> Result<T, JobError>) -> Result<T, JobError> {
 
 /// Computes `compute(i)` for `i in 0..n` as tasks on `pool` and hands each result to `emit`
 /// in index order, as soon as it and all before it are done. At most `window(pool)` tasks
-/// of this call are in flight, and at most that many results wait for delivery. `emit`
+/// of this call are in flight, and at most `reorder_window(pool)` results wait for delivery. `emit`
 /// returning `Break` (the consumer went away) cancels the rest. The first error, a panic, or
 /// cancellation stops the work and is returned. Call it from a job's own thread.
 pub fn for_each_ordered<T: Send>(
@@ -82,6 +93,7 @@ pub fn for_each_ordered_in_chunks<T: Send>(
     let chunk = chunk.max(1);
     let tasks = n.div_ceil(chunk);
     let window = window(pool);
+    let reorder = reorder_window(pool).div_ceil(chunk).max(window);
     let compute = &compute;
     let (tx, rx) = mpsc::channel::<(usize, Result<Vec<T>, JobError>)>();
     let mut outcome: Result<(), JobError> = Ok(());
@@ -92,7 +104,11 @@ pub fn for_each_ordered_in_chunks<T: Send>(
         let mut waiting: BTreeMap<usize, Vec<T>> = BTreeMap::new();
         loop {
             // Keep the window full while the job goes on.
-            while outcome.is_ok() && submitted < tasks && submitted < delivered + window {
+            while outcome.is_ok()
+                && submitted < tasks
+                && in_flight < window
+                && submitted < delivered + reorder
+            {
                 if cancel.is_cancelled() {
                     outcome = Err(cancel.error());
                     break;
@@ -249,8 +265,8 @@ mod tests {
         );
         assert_eq!(r, Err(JobError::Cancelled));
         assert_eq!(cancel.reason(), Some(CancelReason::ClientGone));
-        // At most the window beyond the last delivered index was computed.
-        assert!(computed.load(Ordering::Relaxed) <= 6 + window(&pool));
+        // At most the reorder window beyond the last delivered index was computed.
+        assert!(computed.load(Ordering::Relaxed) <= 6 + reorder_window(&pool));
     }
 
     #[test]
@@ -283,8 +299,8 @@ mod tests {
         )
         .unwrap();
         watcher.join().unwrap();
-        // While index 0 was held, no more than the window had been started.
-        assert!(max_ahead.load(Ordering::SeqCst) <= window(&pool));
+        // While index 0 was held, no more than the reorder window had been started.
+        assert!(max_ahead.load(Ordering::SeqCst) <= reorder_window(&pool));
     }
 
     #[test]
