@@ -30,8 +30,15 @@ FROM debian:bookworm-slim AS runtime
 RUN groupadd --system --gid 10001 geardyn \
     && useradd --system --uid 10001 --gid 10001 --no-create-home --home-dir /nonexistent --shell /usr/sbin/nologin geardyn
 COPY --from=builder /usr/local/bin/geardyn /usr/local/bin/geardyn
+# The job store and result cache, owned by the service's user; mount a volume to keep jobs
+# across containers.
+RUN mkdir -p /var/lib/geardyn && chown 10001:10001 /var/lib/geardyn
+VOLUME /var/lib/geardyn
 USER 10001:10001
+# On 0.0.0.0 the service refuses to start without API keys (GEARDYN_API_KEYS_FILE) unless
+# GEARDYN_ALLOW_ANONYMOUS=true is given: see the README.
 ENV GEARDYN_ADDR=0.0.0.0:8080 \
+    GEARDYN_DATA_DIR=/var/lib/geardyn \
     RUST_LOG=info
 EXPOSE 8080
 # The image has no curl: the binary checks its own /healthz.
