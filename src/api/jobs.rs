@@ -876,6 +876,7 @@ async fn create_job(
     params(ListQuery),
     responses(
         (status = 200, description = "A page of the caller's jobs; `next_cursor` leads to the next.", body = JobList),
+        (status = 400, description = "A query string that cannot be read (e.g. a parameter given twice).", body = Problem, content_type = "application/problem+json"),
         (status = 422, description = "A bad `limit` or `cursor`.", body = Problem, content_type = "application/problem+json"),
         (status = 503, description = "The job store cannot be used.", body = Problem, content_type = "application/problem+json"),
     )
@@ -998,10 +999,11 @@ async fn delete_job(
             headers(("ETag" = String, description = "The request's content address and the representation (once the job has succeeded).")),
             content(
                 (String = "application/x-ndjson"),
-                (String = "application/json"),
+                (Object = "application/json"),
                 (String = "image/svg+xml"),
             )),
         (status = 304, description = "`If-None-Match` names this result's ETag."),
+        (status = 400, description = "A query string that cannot be read (e.g. a parameter given twice).", body = Problem, content_type = "application/problem+json"),
         (status = 404, description = "No such job (or another caller's).", body = Problem, content_type = "application/problem+json"),
         (status = 409, description = "The job has not succeeded (yet), and the representation asked for needs the whole result.", body = Problem, content_type = "application/problem+json"),
         (status = 422, description = "A bad `from`.", body = Problem, content_type = "application/problem+json"),
