@@ -6,12 +6,14 @@
 use std::f64::consts::{PI, TAU};
 use std::ops::ControlFlow;
 
+use geardyn::continuation::Line;
 use geardyn::jobs::{
-    simulate, sweep, Cancel, Limits, SimulationSpec, SweepDirection, SweepParameter, SweepSpec,
-    WorkCounters,
+    continuation, parameter_map, simulate, sweep, Cancel, ContinuationSpec, JobError, Limits,
+    MapAxis, ParameterMapResult, ParameterMapSpec, SimulationSpec, SweepDirection, SweepParameter,
+    SweepSpec, WorkCounters,
 };
 use geardyn::model::gear_geometry::GearGeometry;
-use geardyn::model::iso6336::{coefficients, MethodB, SpeedRange};
+use geardyn::model::iso6336::{coefficients, resonance_speed_rpm, MethodB, SpeedRange};
 use geardyn::model::physical::PhysicalStiffnessFit;
 use geardyn::model::{GearPair, PhysicalGearPair};
 use serde_json::{json, Value};
@@ -343,6 +345,406 @@ fn iso_6336_method_b_by_hand() {
     assert_eq!(coefficients(2.6)[6], 1.0);
 }
 
+/// ISO/TR 6336-30:2017, Annex A, example 1 ("single helical case carburized gear pair"):
+/// the published results as quoted, with the example's inputs, in the test data of the open
+/// implementation gfsReboucas/Drivetrain (MATISO_6336.m / KSISO_6336.m, `example_01`; the same
+/// v = 2.664 20 m/s is printed in ISO/TR 6336-30:2022 Annex A, A.9.2):
+/// inputs m_n = 8 mm, α_n = 20°, z = 17/103, b = 100 mm, x = 0.145/0, β = 15.8°, a_w = 500 mm,
+/// ISO accuracy grade 5, C_a = 70 µm, T₁ = 9000 N·m, n₁ = 360 min⁻¹, K_A = 1; published
+/// F_t = 127 352 N, v = 2.664 m/s, c' = 12.370 47 N/(mm·µm), c_γα = 17.464 85 N/(mm·µm),
+/// K_v = 1.003.
+///
+/// The source gives no intermediate values of method B, so they are computed here from the
+/// example's inputs and the standard's expressions: the solid-disc reduced mass of
+/// ISO 6336-1 eq. (30) (ρ = 7.83·10⁻⁶ kg/mm³, d_m = (d_a + d_f)/2, basic rack D with
+/// h_fP = 1.4 m_n), ε_γ = ε_α + ε_β from the geometry, the grade-5 tolerances of ISO 1328-1
+/// and the running-in allowances y_p = 0.075 f_pb, y_f = 0.075 f_fα of a case-carburized pair.
+/// The tolerances depend on which edition of ISO 1328-1 and which gear of the pair is taken;
+/// every variant is checked and each gives the published K_v to its three decimals (the pair runs
+/// far below resonance, N ≈ 0.04, so K_v − 1 = N K is small: the variants give 1.0028…1.0034).
+/// The open implementation itself prints K_v = 1.0005 for this example: it divides the wheel's
+/// speed (n₁/u) by n_E1; with the pinion's, as eq. (9) has it, it gives 1.003.
+#[test]
+fn iso_6336_method_b_reproduces_iso_tr_6336_30_example_1() {
+    let (m_n, alpha_n, beta) = (8.0_f64, 20f64.to_radians(), 15.8f64.to_radians());
+    let (z1, z2, b, x1, x2, a_w) = (17u32, 103u32, 100.0, 0.145, 0.0, 500.0);
+    let (torque_nm, n1_rpm, tip_relief_um) = (9000.0, 360.0, 70.0);
+    let (single_stiffness, mesh_stiffness) = (12.370_47, 17.464_85);
+    let density_kg_per_mm3 = 7.83e-6;
+    let h_fp = 1.4 * m_n;
+
+    // Helical geometry (ISO 21771): transverse pressure angle and module, diameters.
+    let alpha_t = (alpha_n.tan() / beta.cos()).atan();
+    let m_t = m_n / beta.cos();
+    let (d1, d2) = (z1 as f64 * m_t, z2 as f64 * m_t);
+    let (db1, db2) = (d1 * alpha_t.cos(), d2 * alpha_t.cos());
+    let (da1, da2) = (d1 + 2.0 * m_n * (1.0 + x1), d2 + 2.0 * m_n * (1.0 + x2));
+    let df1 = d1 - 2.0 * (h_fp - x1 * m_n);
+    // The centre distance a_w = 500 mm is the one the profile shifts give (x₁ + x₂ = 0.145).
+    let alpha_wt = ((d1 + d2) / 2.0 * alpha_t.cos() / a_w).acos();
+    let inv = |a: f64| a.tan() - a;
+    let shift_sum = (z1 + z2) as f64 * (inv(alpha_wt) - inv(alpha_t)) / (2.0 * alpha_n.tan());
+    assert!((shift_sum - 0.145).abs() < 5e-4, "{shift_sum}");
+
+    // Published: F_t = 2000 T₁/d₁ = 127 352 N and v = 2.664 m/s (to the digits given).
+    let f_t = 2000.0 * torque_nm / d1;
+    assert_eq!(f_t.round(), 127_352.0, "{f_t}");
+    let v = std::f64::consts::PI * d1 * n1_rpm / 60_000.0;
+    assert_eq!((v * 1000.0).round() / 1000.0, 2.664, "{v}");
+
+    // Contact ratios.
+    let g_alpha = 0.5 * ((da1 * da1 - db1 * db1).sqrt() + (da2 * da2 - db2 * db2).sqrt())
+        - a_w * alpha_wt.sin();
+    let eps_alpha = g_alpha / (std::f64::consts::PI * m_t * alpha_t.cos());
+    let eps_beta = b * beta.sin() / (std::f64::consts::PI * m_n);
+    let eps_gamma = eps_alpha + eps_beta;
+    assert!(eps_gamma > 2.5 && eps_gamma < 2.7, "{eps_gamma}");
+
+    // Reduced mass per face width, eq. (30), solid discs of equal density (kg/mm).
+    let u = z2 as f64 / z1 as f64;
+    let d_m1 = (da1 + df1) / 2.0;
+    let m_red = std::f64::consts::PI / 8.0
+        * (d_m1 / db1).powi(2)
+        * d_m1.powi(2)
+        * density_kg_per_mm3
+        * u
+        * u
+        / (1.0 + u * u);
+    let n_e1 = resonance_speed_rpm(z1, mesh_stiffness, m_red);
+    let n = n1_rpm / n_e1;
+    assert!(n > 0.03 && n < 0.05, "N = {n}");
+
+    // Grade-5 tolerances (µm), rounded as ISO 1328-1 rounds them:
+    // 1995: f_pt = 0.3 (m + 0.4 √d) + 4, f_fα = 2.5 √m + 0.17 √d + 0.5;
+    // 2013: f_pT = 0.001 d + 0.4 m + 5, f_fαT = 0.55 m + 5.
+    let round_1328 = |t: f64| {
+        if t > 10.0 {
+            t.round()
+        } else if t >= 5.0 {
+            (2.0 * t).round() / 2.0
+        } else {
+            (10.0 * t).round() / 10.0
+        }
+    };
+    let tol_1995 = |d: f64| {
+        (
+            round_1328(0.3 * (m_n + 0.4 * d.sqrt()) + 4.0),
+            round_1328(2.5 * m_n.sqrt() + 0.17 * d.sqrt() + 0.5),
+        )
+    };
+    let tol_2013 = |d: f64| {
+        (
+            round_1328(0.001 * d + 0.4 * m_n + 5.0),
+            round_1328(0.55 * m_n + 5.0),
+        )
+    };
+    // ISO 1328-1:1995 evaluates its formulas at the geometric means of the size ranges
+    // (m 6…10 mm; d 125…280 mm for the pinion, 560…1000 mm for the wheel), as the open
+    // implementation does; the actual values are checked too.
+    let tol_1995_ranges = |d_lo: f64, d_hi: f64| {
+        let (m, d) = (60f64.sqrt(), (d_lo * d_hi).sqrt());
+        (
+            round_1328(0.3 * (m + 0.4 * d.sqrt()) + 4.0),
+            round_1328(2.5 * m.sqrt() + 0.17 * d.sqrt() + 0.5),
+        )
+    };
+    for (edition, (f_pt, f_falpha)) in [
+        (
+            "1328-1:1995, pinion, range means",
+            tol_1995_ranges(125.0, 280.0),
+        ),
+        (
+            "1328-1:1995, wheel, range means",
+            tol_1995_ranges(560.0, 1000.0),
+        ),
+        ("1328-1:1995, pinion", tol_1995(d1)),
+        ("1328-1:1995, wheel", tol_1995(d2)),
+        ("1328-1:2013, pinion", tol_2013(d1)),
+        ("1328-1:2013, wheel", tol_2013(d2)),
+    ] {
+        let f_pb = f_pt * alpha_t.cos();
+        let method = MethodB {
+            contact_ratio: eps_gamma,
+            single_stiffness,
+            line_load: f_t / b,
+            base_pitch_deviation_um: f_pb - 0.075 * f_pb,
+            profile_form_deviation_um: f_falpha - 0.075 * f_falpha,
+            tip_relief_um,
+        };
+        // F_t K_A/b = 1273.5 N/mm ≥ 100 N/mm: N_S = 0.85, the pair is subcritical.
+        assert_eq!(method.main_resonance_start(), 0.85);
+        assert_eq!(method.range(n), SpeedRange::Subcritical);
+        let (_, _, b_k) = method.b_factors();
+        assert!((b_k - (1.0 - 12.370_47 * 70.0 / (f_t / b))).abs() < 1e-12);
+        let k_v = method.dynamic_factor(n);
+        assert_eq!(
+            (k_v * 1000.0).round() / 1000.0,
+            1.003,
+            "{edition}: f_pt = {f_pt} µm, f_fα = {f_falpha} µm, ε_γ = {eps_gamma}, \
+             m_red = {m_red} kg/mm, n_E1 = {n_e1} rpm, N = {n}: K_v = {k_v}"
+        );
+        // The wheel's speed in place of the pinion's gives the open implementation's 1.0005
+        // (with its tolerances, the range means).
+        if edition.contains("range means") {
+            let k_v_wheel_speed = method.dynamic_factor(n / u);
+            assert_eq!(
+                (k_v_wheel_speed * 1e4).round() / 1e4,
+                1.0005,
+                "{k_v_wheel_speed}"
+            );
+        }
+    }
+}
+
+fn continuation_lines(spec: &ContinuationSpec) -> Result<Vec<Line>, JobError> {
+    let pool = rayon::ThreadPoolBuilder::new()
+        .num_threads(2)
+        .build()
+        .unwrap();
+    let mut lines = Vec::new();
+    continuation(
+        spec,
+        &Limits::default(),
+        &pool,
+        &Cancel::new(),
+        &WorkCounters::default(),
+        |l| {
+            lines.push(l);
+            ControlFlow::Continue(())
+        },
+    )?;
+    Ok(lines)
+}
+
+/// The README's pair, whose speed sweep jumps into rattle near 19 000 rpm on the way up and
+/// back into contact near 15 000 rpm on the way down.
+fn readme_pair() -> PhysicalGearPair {
+    PhysicalGearPair {
+        gears: GearGeometry {
+            z1: 20,
+            z2: 40,
+            module_mm: 3.0,
+            face_width_mm: 20.0,
+            ..GearGeometry::default()
+        },
+        torque_nm: 100.0,
+        speed_rpm: 3000.0,
+        backlash_um: 100.0,
+        damping_ratio: 0.05,
+        transmission_error_um: 5.0,
+        ..PhysicalGearPair::default()
+    }
+}
+
+#[test]
+fn a_speed_continuation_is_the_omega_continuation_with_the_axis_in_rpm() {
+    let pair = readme_pair();
+    let d = pair.resolve("model").unwrap();
+    // Closed form: Ω = ω_mesh/ω_n = (2π z₁ n₁/60)/ω_n, linear in n₁.
+    let omega_per_rpm = TAU * 20.0 / 60.0 / d.conversion.natural_frequency_rad_s;
+    assert!(rel(d.conversion.omega_per_rpm, omega_per_rpm) < 1e-12);
+    let (start_rpm, stop_rpm) = (13_000.0, 21_000.0);
+    let in_rpm = ContinuationSpec {
+        model: physical(pair),
+        parameter: SweepParameter::SpeedRpm,
+        start: start_rpm,
+        stop: stop_rpm,
+        max_points: 400,
+        max_period: 2,
+        branch_switching: false,
+        ..ContinuationSpec::default()
+    };
+    let in_omega = ContinuationSpec {
+        model: d.model.clone(),
+        parameter: SweepParameter::Omega,
+        start: start_rpm * omega_per_rpm,
+        stop: stop_rpm * omega_per_rpm,
+        ..in_rpm.clone()
+    };
+    let physical_lines = continuation_lines(&in_rpm).unwrap();
+    let omega_lines = continuation_lines(&in_omega).unwrap();
+    assert_eq!(physical_lines.len(), omega_lines.len());
+    let mut folds = Vec::new();
+    for (p, o) in physical_lines.iter().zip(&omega_lines) {
+        match (p, o) {
+            (Line::Point(p), Line::Point(o)) => {
+                assert!(
+                    rel(p.value, o.value / omega_per_rpm) < 1e-9,
+                    "{} {}",
+                    p.value,
+                    o.value
+                );
+                assert_eq!((p.x_min, p.x_max, p.stable), (o.x_min, o.x_max, o.stable));
+            }
+            (Line::Bifurcation(p), Line::Bifurcation(o)) => {
+                assert_eq!(p.kind, o.kind);
+                assert!(
+                    rel(p.value, o.value / omega_per_rpm) < 1e-9,
+                    "{} {}",
+                    p.value,
+                    o.value
+                );
+                if p.kind == "fold" {
+                    folds.push(p.value);
+                }
+            }
+            (Line::BranchEnd(p), Line::BranchEnd(o)) => {
+                assert!(rel(p.value, o.value / omega_per_rpm) < 1e-9);
+            }
+            (p, o) => panic!("different lines: {} vs {}", p.kind(), o.kind()),
+        }
+    }
+    eprintln!("folds of the speed_rpm continuation (rpm): {folds:?}");
+    // The folds bound the hysteresis the README's up and down sweeps of this pair show (an
+    // independent computation: they jump up between 18 500 and 19 000 rpm and down between
+    // 15 500 and 15 000 rpm).
+    assert!(
+        folds.iter().any(|&f| (18_500.0..19_000.0).contains(&f)),
+        "folds at {folds:?} rpm"
+    );
+    assert!(
+        folds.iter().any(|&f| (15_000.0..15_500.0).contains(&f)),
+        "folds at {folds:?} rpm"
+    );
+}
+
+#[test]
+fn a_speed_continuation_needs_a_physical_model_and_positive_speeds() {
+    let no_physical = ContinuationSpec {
+        parameter: SweepParameter::SpeedRpm,
+        start: 1000.0,
+        stop: 2000.0,
+        ..ContinuationSpec::default()
+    };
+    let JobError::Invalid(p) = no_physical.validate(&Limits::default()).unwrap_err() else {
+        panic!("not a validation error");
+    };
+    assert_eq!(p.0[0].field, "parameter");
+    assert!(
+        p.0[0].message.contains("physical gear pair"),
+        "{}",
+        p.0[0].message
+    );
+    let negative = ContinuationSpec {
+        model: physical(readme_pair()),
+        start: -5.0,
+        ..no_physical
+    };
+    let JobError::Invalid(p) = negative.validate(&Limits::default()).unwrap_err() else {
+        panic!("not a validation error");
+    };
+    assert_eq!(p.0[0].field, "start");
+    assert!(
+        p.0[0].message.contains("must be > 0 rpm"),
+        "{}",
+        p.0[0].message
+    );
+}
+
+fn map(spec: &ParameterMapSpec) -> Result<ParameterMapResult, JobError> {
+    let pool = rayon::ThreadPoolBuilder::new()
+        .num_threads(2)
+        .build()
+        .unwrap();
+    parameter_map(
+        spec,
+        &Limits::default(),
+        &pool,
+        &Cancel::new(),
+        &WorkCounters::default(),
+        true,
+        |_| ControlFlow::Continue(()),
+    )
+}
+
+#[test]
+fn a_speed_torque_map_is_the_omega_fm_map_with_its_axes_in_rpm_and_nm() {
+    let pair = readme_pair();
+    let d = pair.resolve("model").unwrap();
+    let c = &d.conversion;
+    // Closed forms: Ω = (2π z₁ n₁/60)/ω_n and fm = F_m/(b_h k_m) with F_m = T₁/r_b1.
+    let omega_per_rpm = TAU * 20.0 / 60.0 / c.natural_frequency_rad_s;
+    let fm_per_nm = 1.0
+        / (c.base_radii_mm[0] * 1e-3 * c.half_backlash_um * 1e-6 * c.mean_mesh_stiffness_n_per_m);
+    assert!(rel(c.omega_per_rpm, omega_per_rpm) < 1e-12);
+    assert!(rel(c.fm_per_nm, fm_per_nm) < 1e-12);
+    let in_physical = ParameterMapSpec {
+        model: physical(pair),
+        x_parameter: MapAxis {
+            parameter: SweepParameter::SpeedRpm,
+            start: 12_000.0,
+            stop: 21_000.0,
+            points: 10,
+        },
+        y_parameter: MapAxis {
+            parameter: SweepParameter::TorqueNm,
+            start: 50.0,
+            stop: 150.0,
+            points: 3,
+        },
+        transient_periods: 300,
+        record_periods: 16,
+        max_period: 4,
+        ..ParameterMapSpec::default()
+    };
+    let in_dimensionless = ParameterMapSpec {
+        model: d.model.clone(),
+        x_parameter: MapAxis {
+            parameter: SweepParameter::Omega,
+            start: 12_000.0 * omega_per_rpm,
+            stop: 21_000.0 * omega_per_rpm,
+            points: 10,
+        },
+        y_parameter: MapAxis {
+            parameter: SweepParameter::Fm,
+            start: 50.0 * fm_per_nm,
+            stop: 150.0 * fm_per_nm,
+            points: 3,
+        },
+        ..in_physical.clone()
+    };
+    let p = map(&in_physical).unwrap();
+    let o = map(&in_dimensionless).unwrap();
+    // The axes are physical: rpm and N·m, the dimensionless ones converted.
+    assert_eq!(p.x_parameter, SweepParameter::SpeedRpm);
+    assert_eq!(p.y_parameter, SweepParameter::TorqueNm);
+    for (a, b) in p.summary.x_values.iter().zip(&o.summary.x_values) {
+        assert!(rel(*a, b / omega_per_rpm) < 1e-12, "{a} {b}");
+    }
+    for (a, b) in p.summary.y_values.iter().zip(&o.summary.y_values) {
+        assert!(rel(*a, b / fm_per_nm) < 1e-12, "{a} {b}");
+    }
+    assert_eq!(p.rows.len(), 3);
+    // Node for node the same motion (the grids agree to rounding, ~1e-16 relative).
+    let mut motions = std::collections::BTreeSet::new();
+    for (rp, ro) in p.rows.iter().zip(&o.rows) {
+        assert!(rel(rp.y_value, ro.y_value / fm_per_nm) < 1e-12);
+        assert_eq!(rp.motion, ro.motion, "row {}", rp.index);
+        assert_eq!(rp.period, ro.period, "row {}", rp.index);
+        assert_eq!(rp.impact, ro.impact, "row {}", rp.index);
+        for (a, b) in rp.x_max.iter().zip(&ro.x_max) {
+            match (a, b) {
+                (Some(a), Some(b)) => assert!((a - b).abs() < 1e-6 * b.abs().max(1.0), "{a} {b}"),
+                _ => assert_eq!(a, b),
+            }
+        }
+        motions.extend(rp.impact.iter().map(|i| format!("{i:?}")));
+    }
+    // The map crosses the jump into rattle: more than one impact state.
+    assert!(motions.len() > 1, "{motions:?}");
+    // A speed axis needs a physical model, said at the axis.
+    let JobError::Invalid(problems) = ParameterMapSpec {
+        model: GearPair::default(),
+        ..in_physical
+    }
+    .validate(&Limits::default())
+    .unwrap_err() else {
+        panic!("not a validation error")
+    };
+    assert_eq!(problems.0[0].field, "x_parameter.parameter");
+    assert!(problems.0[0].message.contains("physical gear pair"));
+}
+
 #[test]
 fn the_iso_resonance_speed_is_the_speed_at_which_omega_is_one() {
     // n_E1 = 30000/(π z₁) √(c_γα/m_red) with c_γα = k_m/b and m_red = m_e/b is ω_mesh = ω_n.
@@ -500,13 +902,23 @@ fn physical_fields_in_the_openapi_document_carry_their_units() {
         .as_array()
         .unwrap()
         .contains(&json!("kind")));
-    let spec_model = &schemas["SweepSpec"]["properties"]["model"];
-    assert!(
-        spec_model
-            .to_string()
-            .contains("#/components/schemas/Model"),
-        "{spec_model}"
-    );
+    // Every request that takes a model documents the union (and so the physical pair's units
+    // walked above), not the dimensionless GearPair alone.
+    for spec in [
+        "SimulationSpec",
+        "SweepSpec",
+        "ContinuationSpec",
+        "ParameterMapSpec",
+        "AttractorSpec",
+        "ImpactMapSpec",
+    ] {
+        let spec_model = schemas[spec]["properties"]["model"].to_string();
+        assert!(
+            spec_model.contains("#/components/schemas/Model\"")
+                && !spec_model.contains("#/components/schemas/GearPair\""),
+            "{spec}.model: {spec_model}"
+        );
+    }
 }
 
 #[test]

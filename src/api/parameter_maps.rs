@@ -223,9 +223,17 @@ pub fn figure(r: &ParameterMapResult, what: MapFigure, caption: &str) -> String 
         }
     };
     let legend: Vec<&str> = legend.iter().map(String::as_str).collect();
+    // A physical axis (speed, torque) is labelled with its quantity and unit.
+    let axis = |p: crate::jobs::SweepParameter| {
+        if p.is_physical_parameter() {
+            crate::jobs::physical::axis_label(p).to_owned()
+        } else {
+            parameter_name(p)
+        }
+    };
     parameter_map_svg(
-        &parameter_name(r.x_parameter),
-        &parameter_name(r.y_parameter),
+        &axis(r.x_parameter),
+        &axis(r.y_parameter),
         &r.summary.x_values,
         &r.summary.y_values,
         &cells,

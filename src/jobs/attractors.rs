@@ -238,7 +238,9 @@ request_spec! {
          rtol, atol (default 1e-9).";
     /// `POST /v1/attractors`: every attractor reached from a set of initial states.
     pub struct AttractorSpec {
-        /// The gear pair; defaults to the paper preset.
+        /// The gear pair: the dimensionless model (defaults to the paper preset) or a physical
+        /// pair (`"kind": "physical"`), integrated as its resolved dimensionless model.
+        #[schema(value_type = crate::model::physical::AnyModel)]
         pub model: GearPair = GearPair::default(),
         /// `direct` (default) or `cell-mapping`.
         pub method: AttractorMethod = AttractorMethod::Direct,

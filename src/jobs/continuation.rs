@@ -48,7 +48,9 @@ pub struct CurveSpec {
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize, ToSchema)]
 #[serde(default, deny_unknown_fields)]
 pub struct ContinuationSpec {
-    /// The gear pair at which the other parameters stay; defaults to the paper preset.
+    /// The gear pair at which the other parameters stay: the dimensionless model (defaults to
+    /// the paper preset) or a physical pair (`"kind": "physical"`).
+    #[schema(value_type = crate::model::physical::AnyModel)]
     pub model: GearPair,
     /// The parameter followed. Default `omega`.
     pub parameter: SweepParameter,
@@ -157,6 +159,9 @@ impl ContinuationSpec {
 
     /// Checks the request (no physics: cheap enough for the async side).
     pub fn validate(&self, limits: &Limits) -> Result<(), JobError> {
+        if let Some((dimensionless, _)) = super::physical::dimensionless_continuation(self)? {
+            return dimensionless.validate(limits);
+        }
         self.prepare(limits).map(|_| ())
     }
 
@@ -334,6 +339,24 @@ impl ContinuationSpec {
 /// Runs a continuation, handing each line to `emit` as it is produced. Every computation is
 /// a pool task: the start simulation, then one task per stepper step.
 pub fn continuation(
+    spec: &ContinuationSpec,
+    limits: &Limits,
+    pool: &rayon::ThreadPool,
+    cancel: &Cancel,
+    counters: &WorkCounters,
+    mut emit: impl FnMut(Line) -> ControlFlow<()> + Send,
+) -> Result<ContinuationSummary, JobError> {
+    // speed_rpm / torque_nm: the continuation in Ω / fm, its lines converted back.
+    if let Some((dimensionless, axes)) = super::physical::dimensionless_continuation(spec)? {
+        let first = axes.iter().copied().find(|a| a.physical == spec.parameter);
+        return run(&dimensionless, limits, pool, cancel, counters, |line| {
+            emit(super::physical::physical_line(line, first, &axes))
+        });
+    }
+    run(spec, limits, pool, cancel, counters, emit)
+}
+
+fn run(
     spec: &ContinuationSpec,
     limits: &Limits,
     pool: &rayon::ThreadPool,

@@ -17,7 +17,7 @@ use super::{
     WorkCounters,
 };
 use crate::analysis::{monodromy, ImpactState, Motion};
-use crate::model::{GearPair, Problems};
+use crate::model::{GearPair, PhysicalConversion, Problems};
 use crate::solve::{RunLimits, SolverStats};
 
 /// One axis of a parameter map.
@@ -62,7 +62,9 @@ request_spec! {
          rtol, atol (default 1e-9).";
     /// `POST /v1/parameter-maps`: motion over a grid of two parameters.
     pub struct ParameterMapSpec {
-        /// The gear pair at which the other parameters stay; defaults to the paper preset.
+        /// The gear pair at which the other parameters stay: the dimensionless model (defaults
+        /// to the paper preset) or a physical pair (`"kind": "physical"`).
+        #[schema(value_type = crate::model::physical::AnyModel)]
         pub model: GearPair = GearPair::default(),
         /// The parameter along x (the row). Default `{"parameter": "omega", "start": 0.7,
         /// "stop": 1.7, "points": 21}`.
@@ -230,6 +232,15 @@ impl ParameterMapSpec {
 
     /// Validates, then returns the base model (geometry-derived stiffness resolved).
     pub fn prepare(&self, limits: &Limits) -> Result<GearPair, JobError> {
+        self.prepare_with_conversion(limits).map(|(base, _)| base)
+    }
+
+    /// `prepare`, with a physical model's conversion (the `speed_rpm` / `torque_nm` axes map
+    /// to Ω / fm through it).
+    fn prepare_with_conversion(
+        &self,
+        limits: &Limits,
+    ) -> Result<(GearPair, Option<PhysicalConversion>), JobError> {
         let mut problems = Problems::default();
         self.model.validate("model", &mut problems);
         check_initial("initial", self.initial, &mut problems);
@@ -272,16 +283,34 @@ impl ParameterMapSpec {
         } else if self.figure == MapFigure::Attractors {
             problems.push("figure", "`attractors` needs the attractors options");
         }
+        for (prefix, axis) in [
+            ("x_parameter", &self.x_parameter),
+            ("y_parameter", &self.y_parameter),
+        ] {
+            if axis.parameter.is_physical_parameter() {
+                let (start, stop) = (format!("{prefix}.start"), format!("{prefix}.stop"));
+                super::physical::check_physical_ends(
+                    axis.parameter,
+                    &self.model,
+                    &format!("{prefix}.parameter"),
+                    [(&start, axis.start), (&stop, axis.stop)],
+                    &mut problems,
+                );
+            }
+        }
         if self.x_parameter.parameter == self.y_parameter.parameter {
             problems.push(
                 "y_parameter.parameter",
                 "must differ from x_parameter.parameter",
             );
         }
-        let base = if problems.is_empty() {
-            self.model.resolved()?
-        } else {
-            self.model.clone()
+        let (base, conversion) = match self.model.resolve_physical() {
+            Some(d) if problems.is_empty() => {
+                let d = d?;
+                (d.model, Some(d.conversion))
+            }
+            _ if problems.is_empty() => (self.model.resolved()?, None),
+            _ => (self.model.clone(), None),
         };
         if problems.is_empty() {
             // The valid ranges are intervals, so four valid corners mean a valid grid.
@@ -293,7 +322,7 @@ impl ParameterMapSpec {
                     ("start", self.y_parameter.start),
                     ("stop", self.y_parameter.stop),
                 ] {
-                    match self.node_model(&base, x, y) {
+                    match self.node_model(&base, conversion.as_ref(), x, y) {
                         None => {
                             problems.push(
                                 "x_parameter.parameter",
@@ -339,12 +368,23 @@ impl ParameterMapSpec {
                 "the work (nodes × periods per node)",
             )?,
         }
-        Ok(base)
+        Ok((base, conversion))
     }
 
-    fn node_model(&self, base: &GearPair, x: f64, y: f64) -> Option<GearPair> {
-        let m = self.x_parameter.parameter.apply(base, x)?;
-        self.y_parameter.parameter.apply(&m, y)
+    /// The model at node (x, y); a physical axis through the conversion.
+    fn node_model(
+        &self,
+        base: &GearPair,
+        conversion: Option<&PhysicalConversion>,
+        x: f64,
+        y: f64,
+    ) -> Option<GearPair> {
+        let apply = |p: SweepParameter, m: &GearPair, v: f64| match conversion {
+            Some(c) => p.apply_physical(m, c, v),
+            None => p.apply(m, v),
+        };
+        let m = apply(self.x_parameter.parameter, base, x)?;
+        apply(self.y_parameter.parameter, &m, y)
     }
 }
 
@@ -499,12 +539,15 @@ pub fn parameter_map_from(
     keep_rows: bool,
     mut on_row: impl FnMut(&ParameterMapRow) -> ControlFlow<()> + Send,
 ) -> Result<ParameterMapResult, JobError> {
-    let base = spec.prepare(limits)?;
+    let (base, conversion) = spec.prepare_with_conversion(limits)?;
     let started = Instant::now();
     let xs = spec.x_parameter.values();
     let ys = spec.y_parameter.values();
     let nx = xs.len();
-    let model_at = |i: usize, j: usize| spec.node_model(&base, xs[i], ys[j]).expect("validated");
+    let model_at = |i: usize, j: usize| {
+        spec.node_model(&base, conversion.as_ref(), xs[i], ys[j])
+            .expect("validated")
+    };
     let node = |i: usize, j: usize, initial: [f64; 2]| -> Result<Node, JobError> {
         if cancel.is_cancelled() {
             return Err(cancel.error());

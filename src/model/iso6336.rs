@@ -1,25 +1,34 @@
-//! The dynamic factor K_v of ISO 6336-1, method B (ISO 6336-1:2019, clause 6.3, the same
-//! expressions as clause 6.3 of the 2006 edition, whose Table 8 lists C_v1 … C_v7), for
-//! comparison with the simulated K_v. The equation numbers of the standard are not cited:
-//! its text was not at hand, and the expressions below were checked against a second
-//! implementation of the 2006 edition, not against the printed standard.
+//! The dynamic factor K_v of ISO 6336-1, method B, for comparison with the simulated K_v.
+//! Implemented: the expressions of ISO 6336-1:2006, clause 6.5 ("Determination using
+//! method B") and its Table 8 (C_v1 … C_v7). Clause and equation numbers below are those of the
+//! 2006 edition as the open implementation gfsReboucas/Drivetrain cites them (the printed
+//! standard was not at hand); another open implementation, checked against the 2019 text,
+//! cites the same clause 6.5 and numbers (6)–(9), (15)–(19), (30)–(32) for the 2019 edition.
+//! Where the 2019 edition differs, this file follows 2006: 2019's eq. (17) takes
+//! B_k = |1 − c' min(C_a1 + C_f2, C_a2 + C_f1)/(F_t K_A/b)| with root relief C_f (here
+//! C_f = 0, so both agree) and, by a footnote, B_k = 1 for ISO 1328-1:2013 grades 6 and coarser
+//! (not applied here: geardyn has no accuracy grade, its inputs are the deviations themselves).
+//! Checked against the published K_v of ISO/TR 6336-30:2017 Annex A example 1 (tests/physical.rs).
 //!
 //! Method B in a few lines (symbols as in the standard, units as it states them):
-//! - resonance speed of the pinion `n_E1 = 30000/(π z₁) · √(c_γα / m_red)` in min⁻¹, with
-//!   `c_γα` the mean mesh stiffness per unit face width in N/(mm·µm) and `m_red` the reduced
-//!   mass of the pair per unit face width on the line of action in kg/mm;
-//! - resonance ratio `N = n₁ / n_E1`;
-//! - lower limit of the main resonance range `N_S = 0.5 + 0.35 √(F_t K_A / (100 b))` when
-//!   `F_t K_A / b < 100 N/mm`, else `N_S = 0.85`;
-//! - `B_p = c' f_pb,eff / (F_t K_A / b)`, `B_f = c' f_fα,eff / (F_t K_A / b)`,
+//! - 6.5.3, eq. (6): resonance speed of the pinion `n_E1 = 30000/(π z₁) · √(c_γα / m_red)` in
+//!   min⁻¹, with `c_γα` the mean mesh stiffness per unit face width in N/(mm·µm) and `m_red`
+//!   the reduced mass of the pair per unit face width on the line of action in kg/mm
+//!   (eq. (7), or the solid-disc approximation of 6.5.9, eq. (30));
+//! - eq. (9): resonance ratio `N = n₁ / n_E1` (the pinion's speed);
+//! - eq. (11), (12): lower limit of the main resonance range
+//!   `N_S = 0.5 + 0.35 √(F_t K_A / (100 b))` when `F_t K_A / b < 100 N/mm`, else `N_S = 0.85`;
+//! - eq. (15)–(17): `B_p = c' f_pb,eff / (F_t K_A / b)`, `B_f = c' f_fα,eff / (F_t K_A / b)`,
 //!   `B_k = |1 − c' C_a / (F_t K_A / b)|` (c' the single stiffness in N/(mm·µm), the
-//!   deviations and tip relief in µm);
-//! - ranges: subcritical `N ≤ N_S`: `K_v = N K + 1` with `K = C_v1 B_p + C_v2 B_f + C_v3 B_k`;
-//!   main resonance `N_S < N ≤ 1.15`: `K_v = C_v1 B_p + C_v2 B_f + C_v4 B_k + 1`;
-//!   intermediate `1.15 < N < 1.5`: linear in N between the values at 1.15 and 1.5;
-//!   supercritical `N ≥ 1.5`: `K_v = C_v5 B_p + C_v6 B_f + C_v7`;
-//! - the coefficients `C_v1 … C_v7` depend on the total contact ratio ε_γ (the table of
-//!   factors C_v1 to C_v7, Table 8 in the 2006 edition): for 1 < ε_γ ≤ 2, C_v1 = 0.32,
+//!   deviations and tip relief in µm); eq. (18), (19): `f_pb,eff = f_pb − y_p`,
+//!   `f_fα,eff = f_fα − y_f` (geardyn takes the effective values as inputs);
+//! - ranges: subcritical `N ≤ N_S` (6.5.4, eq. (13), (14)): `K_v = N K + 1` with
+//!   `K = C_v1 B_p + C_v2 B_f + C_v3 B_k`; main resonance `N_S < N ≤ 1.15` (6.5.5, eq. (20)):
+//!   `K_v = C_v1 B_p + C_v2 B_f + C_v4 B_k + 1`; supercritical `N ≥ 1.5` (6.5.6, eq. (21)):
+//!   `K_v = C_v5 B_p + C_v6 B_f + C_v7`; intermediate `1.15 < N < 1.5` (6.5.7, eq. (22)):
+//!   linear in N between the values at 1.15 and 1.5;
+//! - the coefficients `C_v1 … C_v7` depend on the total contact ratio ε_γ (Table 8): for
+//!   1 < ε_γ ≤ 2, C_v1 = 0.32,
 //!   C_v2 = 0.34, C_v3 = 0.23, C_v4 = 0.90, C_v5 = 0.47, C_v6 = 0.47; for ε_γ > 2,
 //!   C_v2 = 0.57/(ε_γ − 0.3), C_v3 = 0.096/(ε_γ − 1.56), C_v4 = (0.57 − 0.05 ε_γ)/(ε_γ − 1.44),
 //!   C_v6 = 0.12/(ε_γ − 1.74); C_v7 = 0.75 for ε_γ ≤ 1.5, 0.125 sin(π (ε_γ − 2)) + 0.875 for
@@ -66,7 +75,7 @@ pub struct MethodB {
     pub tip_relief_um: f64,
 }
 
-/// The coefficients C_v1 … C_v7 for a total contact ratio ε_γ > 1.
+/// The coefficients C_v1 … C_v7 of Table 8 for a total contact ratio ε_γ > 1.
 pub fn coefficients(eps_gamma: f64) -> [f64; 7] {
     let (c2, c3, c4, c6) = if eps_gamma <= 2.0 {
         (0.34, 0.23, 0.90, 0.47)
@@ -88,14 +97,14 @@ pub fn coefficients(eps_gamma: f64) -> [f64; 7] {
     [0.32, c2, c3, c4, 0.47, c6, c7]
 }
 
-/// Resonance speed of the pinion n_E1 in min⁻¹ (rpm): `30000/(π z₁) · √(c_γα/m_red)`,
+/// Resonance speed of the pinion n_E1 in min⁻¹ (rpm), eq. (6): `30000/(π z₁) · √(c_γα/m_red)`,
 /// `c_γα` in N/(mm·µm), `m_red` in kg/mm.
 pub fn resonance_speed_rpm(z1: u32, mesh_stiffness: f64, reduced_mass_kg_per_mm: f64) -> f64 {
     30000.0 / (std::f64::consts::PI * z1 as f64) * (mesh_stiffness / reduced_mass_kg_per_mm).sqrt()
 }
 
 impl MethodB {
-    /// N_S, the lower limit of the main resonance range.
+    /// N_S, the lower limit of the main resonance range, eq. (11), (12).
     pub fn main_resonance_start(&self) -> f64 {
         if self.line_load < 100.0 {
             0.5 + 0.35 * (self.line_load / 100.0).sqrt()
@@ -104,7 +113,7 @@ impl MethodB {
         }
     }
 
-    /// (B_p, B_f, B_k).
+    /// (B_p, B_f, B_k), eq. (15)–(17).
     pub fn b_factors(&self) -> (f64, f64, f64) {
         let w = self.line_load;
         (
@@ -127,7 +136,7 @@ impl MethodB {
         }
     }
 
-    /// K_v at resonance ratio `n = n₁/n_E1`.
+    /// K_v at resonance ratio `n = n₁/n_E1`, eq. (14), (20), (21), (22).
     pub fn dynamic_factor(&self, n: f64) -> f64 {
         let c = coefficients(self.contact_ratio);
         let (bp, bf, bk) = self.b_factors();

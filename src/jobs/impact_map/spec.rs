@@ -34,7 +34,9 @@ pub enum ImpactWindow {
 request_spec! {
     /// `POST /v1/impact-maps`: impact states over a grid of initial states `(x0, v0)`.
     pub struct ImpactMapSpec {
-        /// The gear pair; defaults to the paper preset.
+        /// The gear pair: the dimensionless model (defaults to the paper preset) or a physical
+        /// pair (`"kind": "physical"`), integrated as its resolved dimensionless model.
+        #[schema(value_type = crate::model::physical::AnyModel)]
         pub model: GearPair = GearPair::default(),
         /// Range of x0 `[min, max]`, both ends are grid nodes. Default `[-2, 2]`.
         pub x_range: [f64; 2] = [-2.0, 2.0],
