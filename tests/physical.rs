@@ -1043,6 +1043,86 @@ mod http {
     }
 
     #[tokio::test]
+    async fn speed_continuations_and_speed_torque_maps_over_http() {
+        let base = start().await;
+        let client = reqwest::Client::new();
+        let model = json!({"kind": "physical",
+            "gears": {"z1": 20, "z2": 40, "module_mm": 3, "face_width_mm": 20},
+            "torque_nm": 100, "backlash_um": 100, "damping_ratio": 0.05,
+            "transmission_error_um": 5});
+        let body = json!({"model": model, "parameter": "speed_rpm", "start": 13000,
+            "stop": 21000, "max_points": 400, "max_period": 2, "branch_switching": false});
+        let r = client
+            .post(format!("{base}/v1/continuations"))
+            .json(&body)
+            .send()
+            .await
+            .unwrap();
+        assert_eq!(r.status(), 200);
+        let lines: Vec<Value> = r
+            .text()
+            .await
+            .unwrap()
+            .lines()
+            .map(|l| serde_json::from_str(l).unwrap())
+            .collect();
+        // Point values are speeds in the requested range (rpm), not Ω (≈ 0.6 … 1).
+        let points: Vec<f64> = lines
+            .iter()
+            .filter(|l| l["type"] == "point")
+            .map(|l| l["value"].as_f64().unwrap())
+            .collect();
+        assert!(points.len() > 10);
+        assert!(
+            points.iter().all(|v| (12_999.0..=21_001.0).contains(v)),
+            "{points:?}"
+        );
+        assert!(lines
+            .iter()
+            .any(|l| l["type"] == "bifurcation" && l["kind"] == "fold"));
+        // A speed continuation of a dimensionless model: 422 at `parameter`, in words.
+        let r = client
+            .post(format!("{base}/v1/continuations"))
+            .json(&json!({"parameter": "speed_rpm", "start": 1000, "stop": 2000}))
+            .send()
+            .await
+            .unwrap();
+        assert_eq!(r.status(), 422);
+        let v: Value = r.json().await.unwrap();
+        assert_eq!(v["errors"][0]["field"], "parameter");
+        assert!(v["errors"][0]["message"]
+            .as_str()
+            .unwrap()
+            .contains("pinion speed of a physical gear pair"));
+        // A (speed, torque) map: axes in rpm and N·m, the heat map labelled so.
+        let body = json!({"model": model,
+            "x_parameter": {"parameter": "speed_rpm", "start": 12000, "stop": 21000, "points": 4},
+            "y_parameter": {"parameter": "torque_nm", "start": 50, "stop": 150, "points": 2},
+            "transient_periods": 100, "record_periods": 8, "max_period": 4});
+        let r = client
+            .post(format!("{base}/v1/parameter-maps"))
+            .header("accept", "application/json")
+            .json(&body)
+            .send()
+            .await
+            .unwrap();
+        assert_eq!(r.status(), 200);
+        let v: Value = r.json().await.unwrap();
+        assert_eq!(v["x_values"], json!([12000.0, 15000.0, 18000.0, 21000.0]));
+        assert_eq!(v["y_values"], json!([50.0, 150.0]));
+        let r = client
+            .post(format!("{base}/v1/parameter-maps"))
+            .header("accept", "image/svg+xml")
+            .json(&body)
+            .send()
+            .await
+            .unwrap();
+        assert_eq!(r.status(), 200);
+        let svg = r.text().await.unwrap();
+        assert!(svg.contains("pinion speed n₁ (rpm)") && svg.contains("pinion torque T₁ (N·m)"));
+    }
+
+    #[tokio::test]
     async fn a_speed_sweep_streams_physical_points_and_draws_the_frequency_response() {
         let base = start().await;
         let client = reqwest::Client::new();
