@@ -1080,6 +1080,15 @@ mod http {
         assert!(lines
             .iter()
             .any(|l| l["type"] == "bifurcation" && l["kind"] == "fold"));
+        let r = client
+            .post(format!("{base}/v1/continuations"))
+            .header("accept", "image/svg+xml")
+            .json(&body)
+            .send()
+            .await
+            .unwrap();
+        assert_eq!(r.status(), 200);
+        assert!(r.text().await.unwrap().contains("pinion speed n₁ (rpm)"));
         // A speed continuation of a dimensionless model: 422 at `parameter`, in words.
         let r = client
             .post(format!("{base}/v1/continuations"))

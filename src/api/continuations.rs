@@ -185,7 +185,13 @@ pub(crate) fn figure(spec: &ContinuationSpec, lines: &[Line]) -> String {
             .iter()
             .map(|(name, points)| FigureCurve { name, points })
             .collect();
-        return curves_svg(&p1, &p2, &curves, &markers, &caption);
+        return curves_svg(
+            &axis_name(spec.parameter),
+            &axis_name(curve.parameter),
+            &curves,
+            &markers,
+            &caption,
+        );
     }
     struct Acc {
         period: u32,
@@ -234,5 +240,15 @@ pub(crate) fn figure(spec: &ContinuationSpec, lines: &[Line]) -> String {
         .iter()
         .map(|(at, label)| FigureMarker { at: *at, label })
         .collect();
-    continuation_svg(&parameter_name(spec.parameter), &fb, &markers, &caption)
+    continuation_svg(&axis_name(spec.parameter), &fb, &markers, &caption)
+}
+
+/// The figure's name of a continued parameter: a physical one (speed, torque) with its
+/// quantity and unit.
+fn axis_name(p: crate::jobs::SweepParameter) -> String {
+    if p.is_physical_parameter() {
+        crate::jobs::physical::axis_label(p).to_owned()
+    } else {
+        parameter_name(p)
+    }
 }
