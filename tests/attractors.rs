@@ -5,6 +5,7 @@
 use std::ops::ControlFlow;
 
 use geardyn::analysis::attractors::{mean_set_distance, set_distance};
+use geardyn::analysis::floquet::{monodromy, periodic_orbit};
 use geardyn::analysis::{ImpactState, Motion};
 use geardyn::jobs::{
     attractor_sweep, attractors, run_trajectory, AttractorMethod, AttractorOptions, AttractorSpec,
@@ -12,7 +13,7 @@ use geardyn::jobs::{
     TrajectoryOptions, WorkCounters,
 };
 use geardyn::model::GearPair;
-use geardyn::solve::{SolverMethod, SolverSettings};
+use geardyn::solve::{RunLimits, SolverMethod, SolverSettings};
 
 fn pool() -> rayon::ThreadPool {
     rayon::ThreadPoolBuilder::new()
@@ -174,62 +175,156 @@ fn fraction(r: &AttractorsResult, period: u32, impact: ImpactState) -> (f64, Opt
         .map_or((0.0, None), |a| (a.basin_fraction, a.basin_fraction_error))
 }
 
+/// The attractor label of each initial state: (period, impact state), `None` for the sink.
+fn labels(r: &AttractorsResult) -> Vec<Option<(Option<u32>, Option<ImpactState>)>> {
+    r.basin_of_state
+        .iter()
+        .map(|&a| r.attractors.get(a).map(|a| (a.period, a.impact)))
+        .collect()
+}
+
 #[test]
-fn the_paper_point_has_three_attractors_with_agreeing_basin_fractions() {
-    // Ω = 0.7, ζ = 0.02 (the preset), over the paper's box [−2, 2] × [−2, 1].
-    // Cell mapping with 8 periods a step (4 merges the small period-3 basin into period 2),
-    // on a grid and on the grid refined twice in each direction.
-    let cell_mapping = |grid: [u64; 2]| {
-        find(&AttractorSpec {
-            map_periods: 8,
-            ..paper_box(AttractorMethod::CellMapping, 0, grid)
-        })
-    };
-    let coarse = cell_mapping([80, 60]);
-    let cm = cell_mapping([160, 120]);
+fn the_paper_point_has_four_attractors_with_agreeing_basin_fractions() {
+    // Ω = 0.7, ζ = 0.02 (the preset), over the paper's box [−2, 2] × [−2, 1]: the paper's
+    // period-1 double-sided, period-2 single-sided and period-3 double-sided attractors,
+    // and a small period-5 single-sided one. Three computations of the basins:
+    // - `cm`: cell mapping (8 periods a step) on a 160 × 120 grid with its boundary
+    //   refinement (direct runs from the centres of the cells near basin boundaries);
+    // - `grid`: direct runs from every one of the same 19 200 cell centres;
+    // - `mc`: 4000 direct runs from random states (binomial standard errors).
+    let grid = [160, 120];
+    let cm = find(&AttractorSpec {
+        map_periods: 8,
+        ..paper_box(AttractorMethod::CellMapping, 0, grid)
+    });
+    let direct = find(&paper_box(AttractorMethod::Direct, 0, grid));
     let mc = find(&paper_box(AttractorMethod::Direct, 4000, [1, 1]));
-    for r in [&coarse, &cm, &mc] {
-        let total: f64 = r.attractors.iter().map(|a| a.basin_fraction).sum();
-        assert!((total - 1.0).abs() < 1e-12, "fractions sum to {total}");
-    }
     let wanted = [
         (1, ImpactState::DoubleSided),
         (2, ImpactState::SingleSided),
         (3, ImpactState::DoubleSided),
+        (5, ImpactState::SingleSided),
     ];
-    for (period, impact) in wanted {
-        let (f_coarse, _) = fraction(&coarse, period, impact);
-        let (f_cm, _) = fraction(&cm, period, impact);
-        let (f_mc, err) = fraction(&mc, period, impact);
-        let err = err.expect("sampled states have an error");
+    for (name, r) in [("cell mapping", &cm), ("grid", &direct), ("samples", &mc)] {
+        // These four and nothing else: every state ends on one of them (the two sampled
+        // runs labelled period 6 at this transient spiral into the period-2 orbit and are
+        // counted there).
+        assert_eq!(r.attractors.len(), 4, "{name}: {:?}", r.attractors);
+        let four: f64 = wanted.iter().map(|&(p, i)| fraction(r, p, i).0).sum();
         assert!(
-            f_cm > 0.0 && f_mc > 0.0,
-            "period {period} {impact:?}: {f_cm} {f_mc}"
-        );
-        // Cell mapping's fraction carries a discretisation error (the boundary cells, each
-        // given wholly to the attractor of its centre's image): estimated from the
-        // refinement, |f(h/2) − f(0)| ≈ |f(h) − f(h/2)| for an error first order in the
-        // cell size h. The sample's error is binomial. The two fractions agree within
-        // three of the combined errors. Measured (printed with --nocapture): period 1
-        // 0.2227 → 0.2168 against 0.2062 ± 0.0064, period 2 0.7238 → 0.7488 against
-        // 0.7137 ± 0.0071, period 3 0.0535 → 0.0344 against 0.0693 ± 0.0040: refining
-        // moves cell mapping away from the samples for periods 2 and 3, so its error is not
-        // first order in h, and this estimate (0.006 to 0.025) is what lets them agree.
-        let discretisation = (f_cm - f_coarse).abs();
-        println!(
-            "period {period} {impact:?}: cell mapping {f_coarse:.4} (80 × 60) → {f_cm:.4} \
-             (160 × 120), sampled {f_mc:.4} ± {err:.4}"
-        );
-        let combined = (err * err + discretisation * discretisation).sqrt();
-        assert!(
-            (f_cm - f_mc).abs() < 3.0 * combined,
-            "period {period} {impact:?}: cell mapping {f_coarse:.4} (80 × 60) → {f_cm:.4} \
-             (160 × 120), sampled {f_mc:.4} ± {err:.4}"
+            (four - 1.0).abs() < 1e-12,
+            "{name}: fractions sum to {four}"
         );
     }
-    // Nothing else of any weight: the three hold (nearly) every initial state.
-    let three: f64 = wanted.iter().map(|&(p, i)| fraction(&mc, p, i).0).sum();
-    assert!(three > 0.97, "{three}: {:?}", mc.attractors);
+    assert_eq!(cm.sink_fraction, Some(0.0));
+    let refinement = cm.refinement.expect("refined by default");
+    assert!(
+        refinement.cells_run < 19_200 * 3 / 4,
+        "cells run directly: {refinement:?}"
+    );
+
+    // The refined cell mapping against direct runs from the same cell centres, cell by
+    // cell. What can stay wrong is a cell of a filament (period 3, 5) that the cell map
+    // gave to period 2 with no cell within 4 cells whose direct run changed basin; measured
+    // 46 of 19 200 (0.24 %; Hsu's plain cell mapping: 940, 4.9 %). Allowed: 0.5 % of the
+    // cells, which bounds the difference of every basin fraction by 0.005, below the
+    // samples' standard errors (0.0016 to 0.0072), so it cannot decide the comparison with
+    // them below.
+    let (lc, ld) = (labels(&cm), labels(&direct));
+    let wrong = lc.iter().zip(&ld).filter(|(a, b)| a != b).count();
+    assert!(
+        wrong * 200 <= lc.len(),
+        "{wrong} of {} cells differ",
+        lc.len()
+    );
+    for (period, impact) in wanted {
+        let (f_cm, _) = fraction(&cm, period, impact);
+        let (f_grid, _) = fraction(&direct, period, impact);
+        let (f_mc, err) = fraction(&mc, period, impact);
+        let err = err.expect("sampled states have an error");
+        println!(
+            "period {period} {impact:?}: cell mapping {f_cm:.4}, grid {f_grid:.4}, sampled \
+             {f_mc:.4} ± {err:.4}"
+        );
+        assert!(
+            (f_cm - f_grid).abs() <= wrong as f64 / lc.len() as f64 + 1e-12,
+            "period {period}: {f_cm} vs {f_grid}"
+        );
+        // Both against the samples, within three standard errors of the samples (the grid's
+        // fractions are a quadrature of the basins over the box; at 160 × 120 its error is
+        // below the samples': 80 × 60 gives 0.2227, 0.7098, 0.0587, 0.0088).
+        for (name, f) in [("cell mapping", f_cm), ("grid", f_grid)] {
+            assert!(
+                (f - f_mc).abs() < 3.0 * err,
+                "period {period} {impact:?}: {name} {f:.4}, sampled {f_mc:.4} ± {err:.4}"
+            );
+        }
+    }
+}
+
+#[test]
+fn the_period_5_attractor_at_the_paper_point_is_a_stable_orbit() {
+    // The small period-5 basin found by the samples is a true attractor, not a transient:
+    // Newton on the 5th iterate of the Poincaré map from a sampled run's final state stays
+    // there (it is on the orbit), and the exact monodromy's Floquet multipliers are inside
+    // the unit circle. Independently of the solver, Liouville's formula gives their
+    // product: det M = exp(−2ζ · 5T) for x'' + 2ζx' + k(τ)f(x) = F(τ).
+    let mc = find(&paper_box(AttractorMethod::Direct, 4000, [1, 1]));
+    let a = mc
+        .attractors
+        .iter()
+        .find(|a| a.period == Some(5))
+        .expect("a period-5 attractor");
+    assert_eq!(a.impact, Some(ImpactState::SingleSided));
+    // About 1 % of the box (41 of 4000 samples).
+    assert!(a.basin_fraction > 0.005 && a.basin_fraction < 0.02, "{a:?}");
+    let model = GearPair::default();
+    let eq = model.equation();
+    let exact = SolverSettings {
+        method: SolverMethod::Exact,
+        rtol: 1e-12,
+        atol: 1e-12,
+    };
+    let orbit = periodic_orbit(
+        &eq,
+        &exact,
+        a.final_state,
+        5,
+        1e-11,
+        20,
+        &RunLimits::default(),
+    )
+    .expect("Newton converges");
+    let d = (orbit.state[0] - a.final_state[0]).hypot(orbit.state[1] - a.final_state[1]);
+    assert!(d < 1e-6, "the run ended {d} from the orbit");
+    let mu = orbit.monodromy.multipliers();
+    let (m0, m1) = (mu[0].norm(), mu[1].norm());
+    assert!(m0 < 1.0 && m1 <= m0, "multipliers {mu:?}");
+    let liouville = (-2.0 * model.zeta * orbit.monodromy.duration).exp();
+    assert!(
+        ((m0 * m1) / liouville - 1.0).abs() < 1e-6,
+        "|μ1 μ2| = {} vs exp(−2ζ·5T) = {liouville}",
+        m0 * m1
+    );
+    // A cycle of five distinct points, not a multiple of a shorter cycle.
+    let mut y = orbit.state;
+    let mut points = Vec::new();
+    for _ in 0..5 {
+        points.push(y);
+        y = orbit_step(&eq, &exact, y);
+    }
+    for (i, p) in points.iter().enumerate() {
+        for q in &points[i + 1..] {
+            assert!((p[0] - q[0]).hypot(p[1] - q[1]) > 1e-3, "{points:?}");
+        }
+    }
+}
+
+/// One period of the Poincaré map.
+fn orbit_step(eq: &geardyn::model::GearEquation, s: &SolverSettings, y: [f64; 2]) -> [f64; 2] {
+    monodromy(eq, s, y, 1, &RunLimits::default(), &|| false)
+        .expect("one period")
+        .end_state
 }
 
 #[test]

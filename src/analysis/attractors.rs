@@ -66,15 +66,20 @@ pub fn representative(motion: Motion, poincare: &[[f64; 2]]) -> &[[f64; 2]] {
 }
 
 /// Whether two runs (motion, recorded Poincaré points) ended on the same attractor at the
-/// same parameter values: periodic orbits of the same period whose cycles are within
-/// `cycle_tol` as sets (the phase along the cycle does not matter); chaotic (or aperiodic)
+/// same parameter values: periodic orbits whose cycles are within `cycle_tol` as sets (the
+/// phase along the cycle does not matter), of the same period or of periods one of which
+/// divides the other — a run still spiralling into a period-p orbit (complex multipliers)
+/// can close its Poincaré points to the period tolerance at a multiple kp first (measured
+/// at the paper point Ω = 0.7: 2 of 4000 sampled runs labelled period 6 are on the period-2
+/// orbit, and are period 2 after a longer transient); chaotic (or aperiodic)
 /// motions whose clouds overlap — the mean nearest-point distance below a tenth of the
 /// clouds' extent — so that two initial states on one strange attractor are one attractor;
 /// unbounded runs are all one "attractor" at infinity.
 pub fn same_attractor(a: (Motion, &[[f64; 2]]), b: (Motion, &[[f64; 2]]), cycle_tol: f64) -> bool {
     match (a.0, b.0) {
         (Motion::Periodic { period: p }, Motion::Periodic { period: q }) => {
-            p == q && set_distance(representative(a.0, a.1), representative(b.0, b.1)) <= cycle_tol
+            (p % q == 0 || q % p == 0)
+                && set_distance(representative(a.0, a.1), representative(b.0, b.1)) <= cycle_tol
         }
         (Motion::Unbounded, Motion::Unbounded) => true,
         (m, n) if m == n => {
@@ -87,7 +92,9 @@ pub fn same_attractor(a: (Motion, &[[f64; 2]]), b: (Motion, &[[f64; 2]]), cycle_
 
 /// Groups runs into attractors: `runs[k]` is (motion, Poincaré points); returns the
 /// attractor index of each run, attractors numbered in order of first appearance (so the
-/// result does not depend on how the runs were computed, only on their order).
+/// result does not depend on how the runs were computed, only on their order). A periodic
+/// attractor is represented by its run of the smallest period (the others are multiples
+/// of it: runs not yet settled).
 pub fn group_runs(runs: &[(Motion, &[[f64; 2]])], cycle_tol: f64) -> (Vec<usize>, Vec<usize>) {
     let mut representatives: Vec<usize> = Vec::new();
     let of_run = runs
@@ -98,7 +105,12 @@ pub fn group_runs(runs: &[(Motion, &[[f64; 2]])], cycle_tol: f64) -> (Vec<usize>
                 .iter()
                 .position(|&i| same_attractor(runs[i], *r, cycle_tol))
             {
-                Some(a) => a,
+                Some(a) => {
+                    if period_of(r.0) < period_of(runs[representatives[a]].0) {
+                        representatives[a] = k;
+                    }
+                    a
+                }
                 None => {
                     representatives.push(k);
                     representatives.len() - 1
@@ -107,6 +119,14 @@ pub fn group_runs(runs: &[(Motion, &[[f64; 2]])], cycle_tol: f64) -> (Vec<usize>
         })
         .collect();
     (of_run, representatives)
+}
+
+/// The period of periodic motion, else `u32::MAX` (never preferred as a representative).
+fn period_of(m: Motion) -> u32 {
+    match m {
+        Motion::Periodic { period } => period,
+        _ => u32::MAX,
+    }
 }
 
 /// Matches the attractors found at a new parameter value to those at the previous one.
@@ -207,6 +227,36 @@ mod tests {
         );
         assert_eq!(of_run, [0, 1, 0, 1]);
         assert_eq!(reps, [0, 1]);
+    }
+
+    #[test]
+    fn a_cycle_closed_at_a_multiple_of_its_period_is_the_same_attractor() {
+        // Six points of a run still converging to the 2-cycle {a, b}: within 1e-7 of it.
+        let (a, b) = ([0.3, -0.2], [0.9, 0.1]);
+        let near = |p: [f64; 2], e: f64| [p[0] + e, p[1] - e];
+        let six = [
+            near(a, 1e-7),
+            near(b, -1e-7),
+            near(a, 5e-8),
+            near(b, 2e-8),
+            near(a, -3e-8),
+            near(b, 1e-8),
+        ];
+        let two = [a, b];
+        let (p2, p3, p6) = (
+            Motion::Periodic { period: 2 },
+            Motion::Periodic { period: 3 },
+            Motion::Periodic { period: 6 },
+        );
+        assert!(same_attractor((p6, &six), (p2, &two), 1e-6));
+        assert!(same_attractor((p2, &two), (p6, &six), 1e-6));
+        // Not when the sets are apart, nor for periods that do not divide each other.
+        assert!(!same_attractor((p6, &six), (p2, &[a, [0.9, 0.2]]), 1e-6));
+        assert!(!same_attractor((p3, &six[..3]), (p2, &two), 1e-6));
+        // The period-2 run represents the attractor even when the period-6 one came first.
+        let (of_run, reps) = group_runs(&[(p6, &six), (p2, &two), (p6, &six)], 1e-6);
+        assert_eq!(of_run, [0, 0, 0]);
+        assert_eq!(reps, [1]);
     }
 
     #[test]

@@ -18,7 +18,7 @@ use super::{
 use crate::analysis::attractors::{group_runs, match_attractors, representative, same_attractor};
 use crate::analysis::{ImpactState, Motion};
 use crate::model::{GearEquation, GearPair, Problems};
-use crate::solve::{SolverMethod, SolverSettings, SolverStats};
+use crate::solve::{integrate, Observer, RunLimits, SolverMethod, SolverSettings, SolverStats};
 
 /// How the initial states are followed to their attractors.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize, ToSchema)]
@@ -60,6 +60,12 @@ pub struct AttractorOptions {
     /// Cell mapping: dopri5 tolerance of the cell images, 1e-12 ≤ map_tolerance ≤ 1e-3
     /// (exact images with the exact solver). Default 1e-6.
     pub map_tolerance: f64,
+    /// Cell mapping: give every cell on a basin boundary of the cell map (a neighbour, of
+    /// the 8, in another basin or the sink) a direct run from its centre, and then the
+    /// neighbours of every cell whose run disagreed, until no run disagrees: the basins are
+    /// then those of direct runs from the cell centres, at a fraction of the runs. Default
+    /// true (false: Hsu's plain cell mapping).
+    pub refine_boundaries: bool,
     /// Sweeps: largest distance (in (x, v), between Poincaré sets) at which an attractor at
     /// one value is taken to continue one at the previous value when no continuation run
     /// decided it. 0 < match_distance ≤ 100; default 0.5.
@@ -78,6 +84,7 @@ impl Default for AttractorOptions {
             margin: 0.5,
             map_periods: 4,
             map_tolerance: 1e-6,
+            refine_boundaries: true,
             match_distance: 0.5,
         }
     }
@@ -263,6 +270,11 @@ request_spec! {
         /// Cell mapping: dopri5 tolerance of the cell images, 1e-12 ≤ map_tolerance ≤ 1e-3.
         /// Default 1e-6.
         pub map_tolerance: f64 = 1e-6,
+        /// Cell mapping: give every cell on a basin boundary of the cell map (a neighbour,
+        /// of the 8, in another basin or the sink) a direct run from its centre, and then
+        /// the neighbours of every cell whose run disagreed, until no run disagrees.
+        /// Default true (false: Hsu's plain cell mapping).
+        pub refine_boundaries: bool = true,
     }
 }
 
@@ -309,6 +321,20 @@ pub struct AttractorStats {
     pub elapsed_ms: f64,
 }
 
+/// What the boundary refinement of a cell mapping did.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, ToSchema)]
+pub struct BoundaryRefinement {
+    /// Cells of the grid given a direct run from their centre.
+    pub cells_run: u64,
+    /// Of those, the runs stopped early: captured near a periodic attractor already known.
+    pub cells_captured: u64,
+    /// Of those, the cells whose run ended on another attractor than the cell map's (or
+    /// on one where the cell map had the sink).
+    pub cells_changed: u64,
+    /// Waves of runs: the boundary cells, then the cells near each wave's changed cells.
+    pub waves: u32,
+}
+
 /// The attractors of one model.
 #[derive(Debug, Clone, PartialEq, Serialize, ToSchema)]
 pub struct AttractorsResult {
@@ -320,6 +346,10 @@ pub struct AttractorsResult {
     /// the basin fractions). Absent for the direct method.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub sink_fraction: Option<f64>,
+    /// Cell mapping with `refine_boundaries`: cells given a direct run from their centre,
+    /// and how many of those runs ended elsewhere than the cell map said. Absent otherwise.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub refinement: Option<BoundaryRefinement>,
     pub stats: AttractorStats,
     /// The initial states (cell mapping: the cell centres of the box), for the basins
     /// figure; not part of the JSON answer.
@@ -344,6 +374,7 @@ impl AttractorSpec {
             margin: self.margin,
             map_periods: self.map_periods,
             map_tolerance: self.map_tolerance,
+            refine_boundaries: self.refine_boundaries,
             ..AttractorOptions::default()
         }
     }
@@ -470,6 +501,7 @@ pub fn search(
     };
     let mut basin_states = Vec::new();
     let mut basin_of_state = Vec::new();
+    let mut refinement = None;
     // (representative run, basin count) per attractor, and the basin's denominator.
     let (mut reps, mut counts, total, sink_fraction, mut trajectories) = match opts.method {
         AttractorMethod::Direct => {
@@ -525,7 +557,6 @@ pub fn search(
             for (a, cm) in of_run.iter().zip(&found) {
                 counts[*a] += cm.cells;
             }
-            let in_box: u64 = counts.iter().sum();
             // The cells of the box and the attractor each ends on (the sink past them).
             let xs = &map.x0;
             for row in &map.rows {
@@ -538,9 +569,57 @@ pub fn search(
                     );
                 }
             }
-            let reps: Vec<Trajectory> = representatives.iter().map(|&r| runs[r].clone()).collect();
-            let trajectories = map.stats.trajectories + runs.len() as u64;
-            (reps, counts, in_box, map.sink_fraction, trajectories)
+            let mut reps: Vec<Trajectory> =
+                representatives.iter().map(|&r| runs[r].clone()).collect();
+            let mut trajectories = map.stats.trajectories + runs.len() as u64;
+            let mut sink_fraction = map.sink_fraction;
+            if opts.refine_boundaries {
+                let grid = [opts.grid[0] as usize, opts.grid[1] as usize];
+                let mut run =
+                    |states: &[[f64; 2]], targets: &[Target]| -> Result<Vec<Fate>, JobError> {
+                        let mut out = Vec::with_capacity(states.len());
+                        for_each_ordered(
+                            pool,
+                            states.len(),
+                            cancel,
+                            |k| refinement_run(&eq, rs, states[k], targets, cancel, counters),
+                            |_, (fate, st)| {
+                                stats += st;
+                                out.push(fate);
+                                ControlFlow::Continue(())
+                            },
+                        )?;
+                        Ok(out)
+                    };
+                let r = refine_boundaries(
+                    grid,
+                    &basin_states,
+                    &mut basin_of_state,
+                    &mut reps,
+                    cycle_tolerance(rs),
+                    &|runs| {
+                        limits.check(
+                            "grid",
+                            runs.saturating_mul(rs.periods()),
+                            limits.max_work,
+                            "the work of the boundary refinement (direct runs × periods)",
+                        )
+                    },
+                    &mut run,
+                )?;
+                trajectories += r.cells_run;
+                refinement = Some(r);
+                counts = vec![0u64; reps.len()];
+                for &a in &basin_of_state {
+                    if let Some(c) = counts.get_mut(a) {
+                        *c += 1;
+                    }
+                }
+                let cells = basin_of_state.len().max(1) as f64;
+                sink_fraction = Some((cells - counts.iter().sum::<u64>() as f64) / cells);
+            }
+            let in_box: u64 = counts.iter().sum();
+            (reps, counts, in_box, sink_fraction, trajectories)
         }
     };
     // Extra seeds: matched to the attractors found, or new attractors of zero basin.
@@ -574,6 +653,7 @@ pub fn search(
             attractors,
             initial_states: opts.initial_states(),
             sink_fraction,
+            refinement,
             stats: AttractorStats {
                 trajectories,
                 solver: stats,
@@ -584,6 +664,222 @@ pub fn search(
         },
         seed_attractor,
     })
+}
+
+/// The cells within `r` cells of cell `k` (the (2r+1)² square without `k`) of an
+/// `nx × ny` grid (row by row, x fastest).
+fn neighbours(k: usize, [nx, ny]: [usize; 2], r: i64) -> impl Iterator<Item = usize> {
+    let (i, j) = ((k % nx) as i64, (k / nx) as i64);
+    let (nx, ny) = (nx as i64, ny as i64);
+    (-r..=r)
+        .flat_map(move |dj| (-r..=r).map(move |di| (i + di, j + dj)))
+        .filter(move |&(a, b)| (a, b) != (i, j) && a >= 0 && b >= 0 && a < nx && b < ny)
+        .map(move |(a, b)| (b * nx + a) as usize)
+}
+
+/// A cell of the boundary refinement is run when one of its 8 neighbours is in another
+/// basin of the cell map.
+const BOUNDARY_RADIUS: i64 = 1;
+/// The cells within this many cells of a cell whose run changed its basin are run next.
+/// The period-3 and period-5 basins at the paper point are filaments thinner than a cell,
+/// which the cell centres meet only here and there; measured on its 160 × 120 grid against
+/// direct runs from every centre (cells run, cells left wrong): radius 1 runs 25 % of the
+/// cells and leaves 1.5 % wrong, 2: 38 %, 0.9 %; 3: 51 %, 0.5 %; 4: 63 %, 0.24 %.
+const FLOOD_RADIUS: i64 = 4;
+
+/// Where a direct run of the refinement ended: captured near a known periodic attractor,
+/// or a full run (nothing captured it within its periods).
+enum Fate {
+    Captured(usize),
+    Ran(Box<Trajectory>),
+}
+
+/// A periodic attractor's cycle point that captures runs: (index into the attractors, point).
+type Target = (usize, [f64; 2]);
+
+/// Runs a wave of the refinement: its states and the capture targets known so far.
+type WaveRun<'a> = dyn FnMut(&[[f64; 2]], &[Target]) -> Result<Vec<Fate>, JobError> + 'a;
+
+/// Boundary refinement of a cell mapping's basins: the cells of the grid (`states`, their
+/// centres) whose attractor `label` (an index into `reps`, or past them for the sink)
+/// differs from a neighbour's get a direct run from their centre, and the cells whose run
+/// ends elsewhere take the run's attractor (a new one joins `reps`) and queue the cells
+/// within `FLOOD_RADIUS` not yet run, wave after wave, until a wave changes nothing.
+///
+/// Why: simple cell mapping follows a pseudo-orbit rounded to a cell centre at every map
+/// step, so a cell whose trajectory passes near a basin boundary (fractal here, with thin
+/// filaments) is easily given to the wrong side, and an attractor whose immediate basin is
+/// thinner than a cell (the paper point's period-5 orbit, even at 640 × 480 cells) is
+/// never a periodic group of its own. Where the cell map's basin is the same all around, it
+/// is mostly right; the rest is decided by true trajectories. Each cell is run at most
+/// once. `run` gets the wave's states and the cycle points of the periodic attractors known
+/// so far (index into `reps`, point), to stop a run as soon as it is captured by one;
+/// `check` is asked before each wave with the runs so far plus the wave's.
+fn refine_boundaries(
+    grid: [usize; 2],
+    states: &[[f64; 2]],
+    label: &mut [usize],
+    reps: &mut Vec<Trajectory>,
+    cycle_tol: f64,
+    check: &dyn Fn(u64) -> Result<(), JobError>,
+    run: &mut WaveRun<'_>,
+) -> Result<BoundaryRefinement, JobError> {
+    let n = label.len().min(states.len());
+    let mut queued = vec![false; n];
+    let mut wave: Vec<usize> = (0..n)
+        .filter(|&k| neighbours(k, grid, BOUNDARY_RADIUS).any(|q| label[q] != label[k]))
+        .collect();
+    for &k in &wave {
+        queued[k] = true;
+    }
+    let mut r = BoundaryRefinement {
+        cells_run: 0,
+        cells_captured: 0,
+        cells_changed: 0,
+        waves: 0,
+    };
+    while !wave.is_empty() {
+        check(r.cells_run + wave.len() as u64)?;
+        let targets: Vec<Target> = reps
+            .iter()
+            .enumerate()
+            .filter_map(|(a, t)| match t.motion {
+                Motion::Periodic { period } => Some((a, t.poincare.get(..period as usize)?)),
+                _ => None,
+            })
+            .flat_map(|(a, cycle)| cycle.iter().map(move |&p| (a, p)))
+            .collect();
+        let starts: Vec<[f64; 2]> = wave.iter().map(|&k| states[k]).collect();
+        let fates = run(&starts, &targets)?;
+        r.waves += 1;
+        r.cells_run += wave.len() as u64;
+        let mut next = Vec::new();
+        for (&k, fate) in wave.iter().zip(fates) {
+            let a = match fate {
+                Fate::Captured(a) => {
+                    r.cells_captured += 1;
+                    a
+                }
+                Fate::Ran(t) => attractor_of_run(reps, *t, cycle_tol),
+            };
+            if a != label[k] {
+                label[k] = a;
+                r.cells_changed += 1;
+                for q in neighbours(k, grid, FLOOD_RADIUS) {
+                    if !queued[q] {
+                        queued[q] = true;
+                        next.push(q);
+                    }
+                }
+            }
+        }
+        wave = next;
+    }
+    Ok(r)
+}
+
+/// The attractor (index into `reps`) a run ended on; a new one joins `reps`.
+fn attractor_of_run(reps: &mut Vec<Trajectory>, t: Trajectory, cycle_tol: f64) -> usize {
+    let found = reps.iter().position(|rep| {
+        same_attractor(
+            (rep.motion, &rep.poincare[..]),
+            (t.motion, &t.poincare[..]),
+            cycle_tol,
+        )
+    });
+    match found {
+        Some(a) => {
+            // A run settled at a smaller period represents the attractor better.
+            if let (Motion::Periodic { period: p }, Motion::Periodic { period: q }) =
+                (t.motion, reps[a].motion)
+            {
+                if p < q {
+                    reps[a] = t;
+                }
+            }
+            a
+        }
+        None => {
+            reps.push(t);
+            reps.len() - 1
+        }
+    }
+}
+
+/// Distance from a cycle point within which a trajectory (at a Poincaré instant) is taken
+/// to be captured by that periodic attractor: ten period tolerances, far inside the
+/// smallest immediate basin met (the paper point's period-5 orbit: a cell centre 3e-3 away
+/// already goes elsewhere) and past the cycle's own error (the period tolerance).
+fn capture_radius(rs: &RunSettings) -> f64 {
+    10.0 * rs.period_tolerance
+}
+
+/// Stops a run at the first Poincaré instant within `radius` of a target cycle point.
+struct CaptureObserver<'a> {
+    targets: &'a [Target],
+    radius: f64,
+    captured: Option<usize>,
+    cancel: &'a Cancel,
+}
+
+impl Observer<2> for CaptureObserver<'_> {
+    fn poincare(&mut self, _n: u64, _t: f64, y: &mut [f64; 2]) -> ControlFlow<()> {
+        if self.cancel.is_cancelled() {
+            return ControlFlow::Break(());
+        }
+        let near = self
+            .targets
+            .iter()
+            .find(|(_, p)| (y[0] - p[0]).hypot(y[1] - p[1]) <= self.radius);
+        match near {
+            Some(&(a, _)) => {
+                self.captured = Some(a);
+                ControlFlow::Break(())
+            }
+            None => ControlFlow::Continue(()),
+        }
+    }
+}
+
+/// A direct run of the refinement from `start`: integrated up to the periods of a full run
+/// (transient + recorded) and stopped when captured by one of `targets`; when nothing
+/// captured it, the full run (its motion labelled like any direct run).
+fn refinement_run(
+    eq: &GearEquation,
+    rs: &RunSettings,
+    start: [f64; 2],
+    targets: &[Target],
+    cancel: &Cancel,
+    counters: &WorkCounters,
+) -> Result<(Fate, SolverStats), JobError> {
+    let mut obs = CaptureObserver {
+        targets,
+        radius: capture_radius(rs),
+        captured: None,
+        cancel,
+    };
+    let periods = rs.transient_periods + rs.record_periods;
+    let out = integrate(
+        eq,
+        &rs.solver,
+        start,
+        periods,
+        &RunLimits::default(),
+        &mut obs,
+    );
+    counters.add(0, out.periods);
+    if cancel.is_cancelled() {
+        return Err(cancel.error());
+    }
+    if let Some(a) = obs.captured {
+        counters.add(1, 0);
+        return Ok((Fate::Captured(a), out.stats));
+    }
+    let t = run_trajectory(eq, rs, start, TrajectoryOptions::default(), cancel)?;
+    counters.add(1, t.periods(rs));
+    let mut stats = out.stats;
+    stats += t.stats;
+    Ok((Fate::Ran(Box::new(t)), stats))
 }
 
 /// Runs `POST /v1/attractors`.
@@ -725,4 +1021,84 @@ pub fn attractor_sweep(
             elapsed_ms: started.elapsed().as_secs_f64() * 1e3,
         },
     })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_refinement_follows_a_filament_the_cell_map_missed() {
+        // A 12 × 12 grid whose true basins are attractor 0 except a diagonal filament of
+        // attractor 1; the cell map saw the filament only at its first cell. Runs return the
+        // truth (as captured runs), so the refinement must recover the whole filament from
+        // that one cell, wave by wave, and never run the cells far from it.
+        let (nx, ny) = (12usize, 12usize);
+        let states: Vec<[f64; 2]> = (0..nx * ny)
+            .map(|k| [(k % nx) as f64, (k / nx) as f64])
+            .collect();
+        let truth = |s: [f64; 2]| usize::from(s[0] == s[1]);
+        let mut label = vec![0usize; nx * ny];
+        label[0] = 1;
+        let mut ran: Vec<[f64; 2]> = Vec::new();
+        let mut run = |starts: &[[f64; 2]], _targets: &[Target]| {
+            ran.extend_from_slice(starts);
+            Ok(starts.iter().map(|&s| Fate::Captured(truth(s))).collect())
+        };
+        let r = refine_boundaries(
+            [nx, ny],
+            &states,
+            &mut label,
+            &mut Vec::new(),
+            1e-4,
+            &|_| Ok(()),
+            &mut run,
+        )
+        .unwrap();
+        let want: Vec<usize> = states.iter().map(|&s| truth(s)).collect();
+        assert_eq!(label, want);
+        assert_eq!(r.cells_changed, 11, "{r:?}");
+        assert_eq!(r.cells_captured, r.cells_run);
+        // Each cell at most once; the corners (11, 0) and (0, 11) are farther than
+        // FLOOD_RADIUS (Chebyshev) from every filament cell, so they are never run.
+        assert_eq!(ran.len() as u64, r.cells_run);
+        let mut seen = ran.clone();
+        seen.sort_by(|a, b| a.partial_cmp(b).unwrap());
+        seen.dedup();
+        assert_eq!(seen.len(), ran.len());
+        assert!(!ran.contains(&[11.0, 0.0]) && !ran.contains(&[0.0, 11.0]));
+        // Far fewer than all the cells, yet more than the first boundary (4 cells).
+        assert!(r.cells_run > 4 && r.cells_run < (nx * ny) as u64, "{r:?}");
+
+        // The work check is asked before each wave and stops the refinement.
+        let mut label = vec![0usize; nx * ny];
+        label[0] = 1;
+        let refused = refine_boundaries(
+            [nx, ny],
+            &states,
+            &mut label,
+            &mut Vec::new(),
+            1e-4,
+            &|runs| {
+                if runs > 10 {
+                    Err(JobError::Cancelled)
+                } else {
+                    Ok(())
+                }
+            },
+            &mut |starts: &[[f64; 2]], _: &[Target]| {
+                Ok(starts.iter().map(|&s| Fate::Captured(truth(s))).collect())
+            },
+        );
+        assert!(refused.is_err());
+    }
+
+    #[test]
+    fn neighbours_stay_on_the_grid() {
+        let mut n: Vec<usize> = neighbours(0, [3, 2], 1).collect();
+        n.sort();
+        assert_eq!(n, [1, 3, 4]);
+        assert_eq!(neighbours(4, [3, 3], 1).count(), 8);
+        assert_eq!(neighbours(12, [5, 5], 2).count(), 24);
+    }
 }
