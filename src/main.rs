@@ -54,6 +54,16 @@ struct Cli {
     /// A job whose NATS connection is lost waits this long for it, then fails (503), seconds.
     #[arg(long, env = "GEARDYN_NATS_LOST_TIMEOUT_S", default_value_t = NatsSettings::default().lost_timeout.as_secs())]
     nats_lost_timeout_s: u64,
+    /// A worker told to stop (SIGTERM) takes no new task and lets the tasks in hand finish
+    /// for this long, seconds; those still running then go back to the queue (redelivered
+    /// at once to another worker). Keep it under the orchestrator's kill timeout.
+    #[arg(
+        long,
+        env = "GEARDYN_WORKER_SHUTDOWN_GRACE_S",
+        default_value_t = 20,
+        global = true
+    )]
+    worker_shutdown_grace_s: u64,
     /// Jobs admitted at once (their tasks share the compute pool fairly); more are
     /// answered 503 with Retry-After.
     #[arg(long, env = "GEARDYN_MAX_CONCURRENT_JOBS", default_value_t = Config::default().max_concurrent_jobs)]
@@ -289,13 +299,19 @@ fn main() -> ExitCode {
             return ExitCode::FAILURE;
         }
     };
+    let is_worker = matches!(cli.command, Some(Command::Worker));
     let run = async {
         match cli.command {
             Some(Command::Worker) => worker(&cli).await,
             _ => serve(cli).await,
         }
     };
-    match runtime.block_on(run) {
+    let outcome = runtime.block_on(run);
+    if is_worker {
+        // A computation handed back at the end of the shutdown grace is not waited for.
+        runtime.shutdown_timeout(Duration::from_millis(500));
+    }
+    match outcome {
         Ok(()) => ExitCode::SUCCESS,
         Err(e) => {
             tracing::error!("{e}");
@@ -317,6 +333,7 @@ async fn worker(cli: &Cli) -> Result<(), String> {
         ack_wait: cli.nats_settings().ack_wait,
         // Its /healthz, for `geardyn healthcheck` as the container probe.
         health_addr: Some(cli.addr.clone()),
+        shutdown_grace: Duration::from_secs(cli.worker_shutdown_grace_s),
     };
     geardyn::distributed::worker::run_worker(options, signal).await
 }
@@ -329,12 +346,19 @@ async fn serve(cli: Cli) -> Result<(), String> {
         AppState::new(config.clone()).map_err(|e| format!("cannot build the compute pool: {e}"))?;
     // Before binding: a refused address is never listened on, not even for a moment.
     check_exposure(&cli.addr, &config.security, cli.allow_anonymous)?;
+    let mut nats_run = None;
     if let Some(url) = &cli.nats {
         // Unreachable at start: a clear error, and no server.
         let dispatcher =
             Dispatcher::connect(url, cli.nats_settings(), tokio::runtime::Handle::current())
                 .await?;
-        tracing::info!(%url, "distributed: independent sweeps and direct impact maps run on the NATS workers");
+        tracing::info!(%url, run = dispatcher.run_id(), "distributed: independent sweeps and direct impact maps run on the NATS workers");
+        // The tasks of this server's previous run (killed mid-job) are purged before its
+        // stored jobs resume under this one.
+        if let Err(e) = dispatcher.take_over(&cli.data_dir.join("nats-run")).await {
+            tracing::warn!("{e}");
+        }
+        nats_run = Some(dispatcher.clone());
         state.attach_dispatcher(dispatcher);
     }
     let mut store_config = geardyn::store::StoreConfig::new(&cli.data_dir);
@@ -383,6 +407,10 @@ async fn serve(cli: Cli) -> Result<(), String> {
         .map_err(|e| format!("server error: {e}"))?;
     // Background jobs stop at their next task boundary and are stored as queued.
     state.drain_jobs(Duration::from_secs(30)).await;
+    if let Some(dispatcher) = nats_run {
+        // Whatever of this run is still queued would be computed for no one.
+        dispatcher.end_run().await;
+    }
     tracing::info!("stopped");
     Ok(())
 }

@@ -42,6 +42,27 @@ impl Proc {
         let _ = self.child.wait();
     }
 
+    /// SIGTERM (the process is not waited for).
+    fn terminate(&self) {
+        let status = Command::new("kill")
+            .args(["-TERM", &self.child.id().to_string()])
+            .status()
+            .expect("kill runs");
+        assert!(status.success());
+    }
+
+    /// Waits for the process to exit (bounded: a hang fails the test).
+    fn wait_exit(&mut self, within: Duration) -> std::process::ExitStatus {
+        let deadline = Instant::now() + within;
+        loop {
+            if let Some(status) = self.child.try_wait().unwrap() {
+                return status;
+            }
+            assert!(Instant::now() < deadline, "the process did not exit");
+            std::thread::sleep(Duration::from_millis(50));
+        }
+    }
+
     /// The JSON log lines written so far.
     fn log_lines(&self) -> Vec<Value> {
         std::fs::read_to_string(&self.log)
@@ -120,9 +141,21 @@ fn nats_url(port: u16) -> String {
 }
 
 fn start_server(dir: &Path, name: &str, nats: Option<(u16, u64)>) -> (Proc, String) {
+    start_server_with(dir, name, name, nats, &[])
+}
+
+/// A server logging to `name.log`, storing its jobs in `data-data` (a restarted server
+/// gets a new log and the same store), with `extra` flags.
+fn start_server_with(
+    dir: &Path,
+    name: &str,
+    data: &str,
+    nats: Option<(u16, u64)>,
+    extra: &[&str],
+) -> (Proc, String) {
     let port = free_port();
     let addr = format!("127.0.0.1:{port}");
-    let data = dir.join(format!("{name}-data"));
+    let data = dir.join(format!("{data}-data"));
     let mut args = vec![
         "--addr".to_string(),
         addr,
@@ -151,42 +184,58 @@ fn start_server(dir: &Path, name: &str, nats: Option<(u16, u64)>) -> (Proc, Stri
             .map(String::from),
         );
     }
-    let args: Vec<&str> = args.iter().map(String::as_str).collect();
+    let mut args: Vec<&str> = args.iter().map(String::as_str).collect();
+    args.extend_from_slice(extra);
     let p = geardyn(dir, name, &args);
     wait_for_port(port);
     (p, format!("http://127.0.0.1:{port}"))
 }
 
-fn start_worker(dir: &Path, name: &str, nats_port: u16) -> Proc {
-    geardyn(
-        dir,
-        name,
-        &[
-            "worker",
-            "--addr",
-            &format!("127.0.0.1:{}", free_port()),
-            "--nats",
-            &nats_url(nats_port),
-            "--threads",
-            "1",
-            "--nats-ack-wait-s",
-            ACK_WAIT_S,
-        ],
-    )
+fn start_worker(dir: &Path, name: &str, nats_port: u16, extra: &[&str]) -> Proc {
+    let addr = format!("127.0.0.1:{}", free_port());
+    let url = nats_url(nats_port);
+    let mut args = vec![
+        "worker",
+        "--addr",
+        &addr,
+        "--nats",
+        &url,
+        "--threads",
+        "1",
+        "--nats-ack-wait-s",
+        ACK_WAIT_S,
+    ];
+    args.extend_from_slice(extra);
+    geardyn(dir, name, &args)
 }
 
 fn start_cluster() -> Cluster {
-    start_cluster_waiting(LOST_TIMEOUT_S)
+    start_cluster_with(LOST_TIMEOUT_S, &[], &[])
 }
 
 fn start_cluster_waiting(lost_timeout_s: u64) -> Cluster {
+    start_cluster_with(lost_timeout_s, &[], &[])
+}
+
+/// `server_extra` flags for the distributed server, `worker_a_extra` for worker A.
+fn start_cluster_with(
+    lost_timeout_s: u64,
+    server_extra: &[&str],
+    worker_a_extra: &[&str],
+) -> Cluster {
     let tmp = tempfile::tempdir().unwrap();
     let nats_port = free_port();
     let nats = start_nats(tmp.path(), nats_port);
-    let (server, base) = start_server(tmp.path(), "server", Some((nats_port, lost_timeout_s)));
+    let (server, base) = start_server_with(
+        tmp.path(),
+        "server",
+        "server",
+        Some((nats_port, lost_timeout_s)),
+        server_extra,
+    );
     let workers = vec![
-        start_worker(tmp.path(), "worker-a", nats_port),
-        start_worker(tmp.path(), "worker-b", nats_port),
+        start_worker(tmp.path(), "worker-a", nats_port, worker_a_extra),
+        start_worker(tmp.path(), "worker-b", nats_port, &[]),
     ];
     let (reference, reference_base) = start_server(tmp.path(), "reference", None);
     Cluster {
@@ -218,28 +267,58 @@ async fn text(base: &str, path: &str, accept: &str, body: &Value) -> String {
     r.text().await.unwrap()
 }
 
-/// The stream with the wall time of its last line removed (the one field that may differ).
+/// The stream with its wall times (`elapsed_ms`, at any depth: the one field that may
+/// differ) zeroed; lines without one are compared as the bytes that were sent.
 fn without_timing(ndjson: &str) -> Vec<String> {
+    fn zero_elapsed(v: &mut Value) -> bool {
+        match v {
+            Value::Object(map) => {
+                let mut found = false;
+                for (k, x) in map.iter_mut() {
+                    if k == "elapsed_ms" {
+                        *x = json!(0);
+                        found = true;
+                    } else {
+                        found |= zero_elapsed(x);
+                    }
+                }
+                found
+            }
+            Value::Array(items) => items.iter_mut().fold(false, |f, x| zero_elapsed(x) | f),
+            _ => false,
+        }
+    }
     ndjson
         .lines()
         .map(|l| {
             let mut v: Value = serde_json::from_str(l).unwrap();
-            let top = v.get("elapsed_ms").is_some();
-            let elapsed = if top {
-                v.get_mut("elapsed_ms")
+            if zero_elapsed(&mut v) {
+                serde_json::to_string(&v).unwrap()
             } else {
-                v.get_mut("stats").and_then(|s| s.get_mut("elapsed_ms"))
-            };
-            match elapsed {
-                Some(e) => {
-                    *e = json!(0);
-                    serde_json::to_string(&v).unwrap()
-                }
-                // Untouched lines compared as the bytes that were sent.
-                None => l.to_string(),
+                l.to_string()
             }
         })
         .collect()
+}
+
+/// The work counters of a server's /metrics: [tasks, trajectories, periods].
+async fn work(base: &str) -> [u64; 3] {
+    let text = reqwest::get(format!("{base}/metrics"))
+        .await
+        .unwrap()
+        .text()
+        .await
+        .unwrap();
+    let metric = |name: &str| {
+        text.lines()
+            .find_map(|l| l.strip_prefix(name)?.strip_prefix(' ')?.parse::<f64>().ok())
+            .unwrap_or_else(|| panic!("{name} is missing from /metrics")) as u64
+    };
+    [
+        metric("geardyn_tasks_completed_total"),
+        metric("geardyn_trajectories_total"),
+        metric("geardyn_periods_total"),
+    ]
 }
 
 fn sweep(points: u64, transient: u64) -> Value {
@@ -280,6 +359,14 @@ async fn distributed_results_equal_local_ones_byte_for_byte() {
     .await;
     assert_eq!(remote.lines().count(), 25, "24 points and the summary");
     assert_eq!(without_timing(&remote), without_timing(&local));
+    // The workers' work is counted in the server's /metrics as the local run's is.
+    let (remote_work, local_work) = (work(&c.base).await, work(&c.reference_base).await);
+    assert_eq!(remote_work, local_work, "[tasks, trajectories, periods]");
+    assert_eq!(remote_work[1], 24, "one trajectory a point");
+    assert!(
+        remote_work[2] >= 24 * (150 + 32),
+        "periods: {remote_work:?}"
+    );
     // A direct impact map, as one JSON document and as NDJSON rows.
     let map = json!({"grid": [7, 5], "transient_periods": 100, "record_periods": 32,
                      "max_period": 8, "window": "whole"});
@@ -288,10 +375,37 @@ async fn distributed_results_equal_local_ones_byte_for_byte() {
         let local = text(&c.reference_base, "/v1/impact-maps", accept, &map).await;
         assert_eq!(without_timing(&remote), without_timing(&local), "{accept}");
     }
+    // Parameter maps: independent nodes (12 one-node tasks) as a JSON document, and
+    // `continuation` rows (3 one-row tasks) as NDJSON.
+    let pmap = json!({
+        "x_parameter": {"parameter": "omega", "start": 0.7, "stop": 1.7, "points": 4},
+        "y_parameter": {"parameter": "zeta", "start": 0.02, "stop": 0.1, "points": 3},
+        "transient_periods": 100, "record_periods": 32, "max_period": 8
+    });
+    let mut pmap_rows = pmap.clone();
+    pmap_rows["continuation"] = json!(true);
+    for (body, accept) in [
+        (&pmap, "application/json"),
+        (&pmap_rows, "application/x-ndjson"),
+    ] {
+        let remote = text(&c.base, "/v1/parameter-maps", accept, body).await;
+        let local = text(&c.reference_base, "/v1/parameter-maps", accept, body).await;
+        assert_eq!(without_timing(&remote), without_timing(&local), "{body}");
+    }
+    assert_eq!(
+        work(&c.base).await,
+        work(&c.reference_base).await,
+        "after the maps: [tasks, trajectories, periods]"
+    );
+    assert_eq!(work(&c.base).await[1], 24 + 35 + 35 + 12 + 12);
     // The work was done by both workers, none of it by the server's pool: 24 + 35 + 35
-    // one-index tasks.
+    // + 12 + 3 one-index tasks.
     let (a, b) = (done_tasks(&c.workers[0]), done_tasks(&c.workers[1]));
-    assert_eq!(a.len() + b.len(), 24 + 35 + 35, "every task computed once");
+    assert_eq!(
+        a.len() + b.len(),
+        24 + 35 + 35 + 12 + 3,
+        "every task computed once"
+    );
     assert!(
         !a.is_empty() && !b.is_empty(),
         "both workers took tasks: {} and {}",
@@ -544,4 +658,358 @@ fn a_server_whose_nats_is_unreachable_exits_with_a_clear_error() {
         stderr.contains(&format!("cannot connect to NATS at {}", nats_url(port))),
         "{stderr}"
     );
+}
+
+/// (dispatch, run, task) of each task a worker logged as done.
+fn done_tasks_with_run(lines: &[Value]) -> Vec<(String, String, u64)> {
+    lines
+        .iter()
+        .filter(|l| l["outcome"] == "done")
+        .map(|l| {
+            (
+                l["dispatch"].as_str().unwrap_or("").to_string(),
+                l["run"].as_str().unwrap_or("").to_string(),
+                l["task"].as_u64().unwrap_or(u64::MAX),
+            )
+        })
+        .collect()
+}
+
+/// Streams `spec` from the distributed server, SIGTERMs worker A after `after` points,
+/// and returns the stream's text.
+async fn sweep_terminating_worker_a(c: &Cluster, spec: &Value, after: usize) -> String {
+    let response = post(&c.base, "/v1/sweeps", "application/x-ndjson", spec).await;
+    assert_eq!(response.status(), 200);
+    let mut stream = response.bytes_stream();
+    let mut body = Vec::new();
+    let mut terminated = false;
+    let deadline = Instant::now() + Duration::from_secs(180);
+    while let Some(chunk) = tokio::time::timeout_at(deadline.into(), stream.next())
+        .await
+        .expect("the stream ends in time")
+    {
+        body.extend_from_slice(&chunk.unwrap());
+        if !terminated && body.iter().filter(|b| **b == b'\n').count() >= after {
+            c.workers[0].terminate();
+            terminated = true;
+        }
+    }
+    assert!(terminated, "the job ended before worker A could be stopped");
+    String::from_utf8(body).unwrap()
+}
+
+#[tokio::test(flavor = "multi_thread", worker_threads = 2)]
+async fn a_worker_sigtermed_mid_job_finishes_its_task_exits_0_and_loses_nothing() {
+    if !nats_server_available() {
+        return;
+    }
+    let mut c = start_cluster();
+    let spec = sweep(30, 1500);
+    let remote = sweep_terminating_worker_a(&c, &spec, 3).await;
+    let status = c.workers[0].wait_exit(Duration::from_secs(40));
+    assert_eq!(status.code(), Some(0), "worker A's exit: {status:?}");
+    let local = text(
+        &c.reference_base,
+        "/v1/sweeps",
+        "application/x-ndjson",
+        &spec,
+    )
+    .await;
+    assert_eq!(remote.lines().count(), 31);
+    assert_eq!(without_timing(&remote), without_timing(&local));
+    // Nothing was lost and nothing waited for a redelivery: every task was done exactly
+    // once, by one of the two workers (a killed worker's task would be done twice or
+    // after the ack wait).
+    let (a, b) = (c.workers[0].log_lines(), c.workers[1].log_lines());
+    let mut done: Vec<u64> = done_tasks_with_run(&a)
+        .into_iter()
+        .chain(done_tasks_with_run(&b))
+        .map(|(_, _, task)| task)
+        .collect();
+    done.sort_unstable();
+    assert_eq!(done, (0..30).collect::<Vec<_>>(), "each task done once");
+    // Worker A finished (or handed back) what it held after the signal, then stopped.
+    let stopping = a
+        .iter()
+        .position(|l| {
+            l["message"]
+                .as_str()
+                .is_some_and(|m| m.starts_with("worker stopping"))
+        })
+        .expect("worker A logged its shutdown");
+    let stopped = a
+        .iter()
+        .position(|l| l["message"] == "worker stopped")
+        .expect("worker A logged its end");
+    let settled = a[stopping..stopped]
+        .iter()
+        .filter(|l| l["outcome"] == "done" || l["outcome"] == "returned")
+        .count();
+    assert!(
+        settled >= 1,
+        "worker A held a task (or a pull) when stopped"
+    );
+    assert!(
+        a[stopping..stopped]
+            .iter()
+            .all(|l| l["outcome"] != "returned" || l["why"] == "the worker is stopping"),
+        "within the grace nothing running is abandoned"
+    );
+    assert!(!a[stopped..].iter().any(|l| l["outcome"] == "done"));
+    drop(c);
+}
+
+#[tokio::test(flavor = "multi_thread", worker_threads = 2)]
+async fn a_worker_whose_shutdown_grace_ends_hands_its_task_back_at_once() {
+    if !nats_server_available() {
+        return;
+    }
+    // Worker A has no grace: its running task goes back to the queue and worker B takes
+    // it at once (not after the ack wait); the result is still the local one.
+    let mut c = start_cluster_with(LOST_TIMEOUT_S, &[], &["--worker-shutdown-grace-s", "0"]);
+    let spec = sweep(8, 3000);
+    let remote = sweep_terminating_worker_a(&c, &spec, 1).await;
+    let status = c.workers[0].wait_exit(Duration::from_secs(20));
+    assert_eq!(status.code(), Some(0), "worker A's exit: {status:?}");
+    let local = text(
+        &c.reference_base,
+        "/v1/sweeps",
+        "application/x-ndjson",
+        &spec,
+    )
+    .await;
+    assert_eq!(without_timing(&remote), without_timing(&local));
+    let a = c.workers[0].log_lines();
+    let returned: Vec<u64> = a
+        .iter()
+        .filter(|l| l["outcome"] == "returned")
+        .filter_map(|l| l["task"].as_u64())
+        .collect();
+    assert!(!returned.is_empty(), "worker A handed back its task");
+    let b = done_tasks_with_run(&c.workers[1].log_lines());
+    for task in &returned {
+        assert!(
+            b.iter().any(|(_, _, t)| t == task),
+            "task {task}, handed back, was done by worker B"
+        );
+    }
+    drop(c);
+}
+
+async fn wait_for_job(base: &str, id: &str, done: impl Fn(&Value) -> bool) -> Value {
+    let client = reqwest::Client::new();
+    let deadline = Instant::now() + Duration::from_secs(180);
+    loop {
+        if let Ok(r) = client.get(format!("{base}/v1/jobs/{id}")).send().await {
+            if r.status() == 200 {
+                let j: Value = r.json().await.unwrap();
+                if done(&j) {
+                    return j;
+                }
+            }
+        }
+        assert!(Instant::now() < deadline, "job {id} did not get there");
+        tokio::time::sleep(Duration::from_millis(50)).await;
+    }
+}
+
+fn finished(j: &Value) -> bool {
+    matches!(
+        j["status"].as_str(),
+        Some("succeeded" | "failed" | "cancelled")
+    )
+}
+
+async fn submit_job(base: &str, body: &Value) -> String {
+    let r = reqwest::Client::new()
+        .post(format!("{base}/v1/jobs"))
+        .json(body)
+        .send()
+        .await
+        .unwrap();
+    assert_eq!(r.status(), 202);
+    r.json::<Value>().await.unwrap()["id"]
+        .as_str()
+        .unwrap()
+        .to_string()
+}
+
+async fn job_result(base: &str, id: &str) -> String {
+    let r = reqwest::get(format!("{base}/v1/jobs/{id}/result"))
+        .await
+        .unwrap();
+    assert_eq!(r.status(), 200);
+    r.text().await.unwrap()
+}
+
+#[tokio::test(flavor = "multi_thread", worker_threads = 2)]
+async fn a_restarted_server_retires_its_old_runs_tasks_and_the_resumed_job_is_identical() {
+    if !nats_server_available() {
+        return;
+    }
+    let mut c = start_cluster();
+    let job = json!({"kind": "sweep", "spec": sweep(60, 1500)});
+    let id = submit_job(&c.base, &job).await;
+    let j = wait_for_job(&c.base, &id, |j| {
+        j["progress"]["done"].as_u64() >= Some(4) || finished(j)
+    })
+    .await;
+    assert_eq!(j["status"], "running", "killed midway: {j}");
+    let old_run = c
+        .server
+        .log_lines()
+        .iter()
+        .find(|l| l["message"] == "dispatching a job to the workers")
+        .and_then(|l| l["run"].as_str().map(String::from))
+        .expect("the server logged its run");
+    c.server.kill(); // SIGKILL: the old run's tasks stay queued
+    let (server, base) = start_server_with(
+        c.tmp.path(),
+        "server-restarted",
+        "server",
+        Some((c.nats_port, LOST_TIMEOUT_S)),
+        &[],
+    );
+    c.server = server;
+    c.base = base;
+    // Up: it has retired the old run (before it resumed the job).
+    let old_done = |c: &Cluster| -> usize {
+        c.workers
+            .iter()
+            .map(|w| {
+                done_tasks_with_run(&w.log_lines())
+                    .iter()
+                    .filter(|(_, run, _)| *run == old_run)
+                    .count()
+            })
+            .sum()
+    };
+    let old_done_at_restart = old_done(&c);
+    let j = wait_for_job(&c.base, &id, finished).await;
+    assert_eq!(j["status"], "succeeded", "{j}");
+    // Byte-identical to the same job on the in-process server.
+    let reference_id = submit_job(&c.reference_base, &job).await;
+    let r = wait_for_job(&c.reference_base, &reference_id, finished).await;
+    assert_eq!(r["status"], "succeeded", "{r}");
+    assert_eq!(
+        without_timing(&job_result(&c.base, &id).await),
+        without_timing(&job_result(&c.reference_base, &reference_id).await)
+    );
+    // The new server retired the old run: purged its queued tasks (some were left: 60
+    // were published, a few computed) and told the workers.
+    let server_log = c.server.log_lines();
+    let retired = server_log
+        .iter()
+        .find(|l| l["message"] == "retired the previous run's tasks")
+        .expect("the restarted server retired the old run");
+    assert_eq!(retired["previous_run"], old_run.as_str());
+    let purged = server_log
+        .iter()
+        .find(|l| l["message"] == "a run's queued tasks purged" && l["run"] == old_run.as_str())
+        .and_then(|l| l["purged"].as_u64())
+        .expect("the old run's tasks were purged");
+    assert!(purged >= 1, "nothing of the old run was queued");
+    // No worker computed a task of the old run after it heard of the retirement, and at
+    // most the one task each worker was computing at the restart finished after it.
+    for w in &c.workers {
+        let lines = w.log_lines();
+        let heard = lines
+            .iter()
+            .position(|l| l["message"] == "dispatch cancelled" && l["dispatch"] == old_run.as_str())
+            .expect("each worker heard of the old run's retirement");
+        let after = done_tasks_with_run(&lines[heard..])
+            .iter()
+            .filter(|(_, run, _)| *run == old_run)
+            .count();
+        assert_eq!(after, 0, "old-run tasks done after the retirement");
+    }
+    assert!(
+        old_done(&c) <= old_done_at_restart + c.workers.len(),
+        "old-run tasks done: {} at the restart, {} in the end",
+        old_done_at_restart,
+        old_done(&c)
+    );
+    drop(c);
+}
+
+#[tokio::test(flavor = "multi_thread", worker_threads = 2)]
+async fn a_short_job_submitted_behind_a_long_one_is_not_queued_behind_all_of_it() {
+    if !nats_server_available() {
+        return;
+    }
+    const IN_FLIGHT: usize = 4;
+    let c = start_cluster_with(
+        LOST_TIMEOUT_S,
+        &["--nats-max-in-flight", &IN_FLIGHT.to_string()],
+        &[],
+    );
+    let long_points = 120;
+    let long = post(
+        &c.base,
+        "/v1/sweeps",
+        "application/x-ndjson",
+        &sweep(long_points, 1500),
+    )
+    .await;
+    assert_eq!(long.status(), 200);
+    let mut long_stream = long.bytes_stream();
+    // The long job is under way (its first point is back) before the short one comes.
+    let first = tokio::time::timeout(Duration::from_secs(60), long_stream.next())
+        .await
+        .expect("the long job's first point")
+        .unwrap()
+        .unwrap();
+    assert!(!first.is_empty());
+    let long_dispatch = c
+        .server
+        .log_lines()
+        .iter()
+        .find(|l| l["message"] == "dispatching a job to the workers")
+        .and_then(|l| l["dispatch"].as_str().map(String::from))
+        .unwrap();
+    let long_done = |c: &Cluster| -> usize {
+        c.workers
+            .iter()
+            .map(|w| {
+                done_tasks(w)
+                    .iter()
+                    .filter(|(d, _)| *d == long_dispatch)
+                    .count()
+            })
+            .sum()
+    };
+    // Keep reading the long stream meanwhile (as a client would).
+    let long_reader = tokio::spawn(async move {
+        let mut lines = 0usize;
+        while let Some(Ok(chunk)) = long_stream.next().await {
+            lines += chunk.iter().filter(|b| **b == b'\n').count();
+        }
+        lines
+    });
+    let short_spec = sweep(4, 1500);
+    let long_done_before = long_done(&c);
+    let short = text(&c.base, "/v1/sweeps", "application/x-ndjson", &short_spec).await;
+    let long_done_after = long_done(&c);
+    // The short job finished first, and correctly.
+    assert!(!long_reader.is_finished(), "the long job finished first");
+    let local = text(
+        &c.reference_base,
+        "/v1/sweeps",
+        "application/x-ndjson",
+        &short_spec,
+    )
+    .await;
+    assert_eq!(without_timing(&short), without_timing(&local));
+    // Its 4 tasks queued behind at most the long job's IN_FLIGHT queued tasks, not
+    // behind the rest of its 120: while the short job ran, the workers did at most
+    // those, the two in hand, and the ones published behind the short tasks that the
+    // workers took while the short job's last tasks computed (one a worker).
+    let during = long_done_after - long_done_before;
+    assert!(
+        during <= IN_FLIGHT + 2 * c.workers.len(),
+        "{during} long tasks were done while the short job waited and ran"
+    );
+    assert!(long_done_after < long_points as usize);
+    long_reader.abort();
+    drop(c);
 }

@@ -30,8 +30,8 @@ use crate::jobs::{Cancel, JobError};
 
 /// The work-queue stream of tasks.
 pub const TASK_STREAM: &str = "GEARDYN_TASKS";
-/// Tasks are published on `TASK_SUBJECT_PREFIX.<dispatch id>` (so a cancelled dispatch's
-/// queued tasks can be purged by subject).
+/// Tasks are published on `TASK_SUBJECT_PREFIX.<server run>.<dispatch id>` (so the queued
+/// tasks of a cancelled dispatch, or of a server run that is over, can be purged by subject).
 pub const TASK_SUBJECT_PREFIX: &str = "geardyn.tasks";
 /// The durable pull consumer all workers share.
 pub const WORKER_CONSUMER: &str = "geardyn-workers";

@@ -116,11 +116,15 @@ pub(crate) async fn ensure_queue(
 pub type EmitWire<'a> = dyn FnMut(usize, &[u8]) -> Result<ControlFlow<()>, JobError> + 'a;
 
 /// A server's connection to NATS, shared by its jobs.
+#[derive(Clone)]
 pub struct Dispatcher {
     client: async_nats::Client,
     js: jetstream::Context,
     runtime: tokio::runtime::Handle,
     settings: NatsSettings,
+    /// This server run's id: its tasks are published under `TASK_SUBJECT_PREFIX.<run>.`,
+    /// so that they can be purged together once the run is over.
+    run: String,
 }
 
 impl Dispatcher {
@@ -143,7 +147,72 @@ impl Dispatcher {
             js,
             runtime,
             settings,
+            run: uuid::Uuid::new_v4().simple().to_string(),
         })
+    }
+
+    /// This server run's id.
+    pub fn run_id(&self) -> &str {
+        &self.run
+    }
+
+    /// Retires the server run recorded in `run_file` (this server's previous start, which
+    /// ended without retiring its tasks: killed, or cut off from NATS), so that the workers
+    /// compute none of its tasks for nobody; then records this run there. Call before the
+    /// stored jobs are resumed. Returns the retired run's id.
+    pub async fn take_over(&self, run_file: &std::path::Path) -> Result<Option<String>, String> {
+        let previous = std::fs::read_to_string(run_file)
+            .ok()
+            .map(|s| s.trim().to_string())
+            .filter(|s| !s.is_empty() && *s != self.run);
+        if let Some(previous) = &previous {
+            self.retire(previous).await;
+            tracing::info!(previous_run = %previous, run = %self.run, "retired the previous run's tasks");
+        }
+        if let Some(dir) = run_file.parent() {
+            let _ = std::fs::create_dir_all(dir);
+        }
+        std::fs::write(run_file, format!("{}\n", self.run)).map_err(|e| {
+            format!(
+                "cannot record the NATS run id in {}: {e}",
+                run_file.display()
+            )
+        })?;
+        Ok(previous)
+    }
+
+    /// Retires this run at a graceful stop: its tasks still queued are purged and the
+    /// workers told to stop those they hold.
+    pub async fn end_run(&self) {
+        self.retire(&self.run.clone()).await;
+    }
+
+    /// Purges the tasks of server run `run` and announces it on `CANCEL_SUBJECT` (workers
+    /// stop its running tasks and skip any still in hand). Best effort, bounded.
+    async fn retire(&self, run: &str) {
+        let _ = tokio::time::timeout(Duration::from_secs(5), async {
+            let _ = self
+                .client
+                .publish(CANCEL_SUBJECT, run.to_string().into())
+                .await;
+            let _ = self.client.flush().await;
+            match self.js.get_stream(TASK_STREAM).await {
+                Ok(stream) => {
+                    match stream
+                        .purge()
+                        .filter(format!("{TASK_SUBJECT_PREFIX}.{run}.>"))
+                        .await
+                    {
+                        Ok(p) => {
+                            tracing::info!(run, purged = p.purged, "a run's queued tasks purged")
+                        }
+                        Err(e) => tracing::warn!(run, "cannot purge a run's tasks: {e}"),
+                    }
+                }
+                Err(e) => tracing::warn!(run, "cannot purge a run's tasks: {e}"),
+            }
+        })
+        .await;
     }
 
     pub fn settings(&self) -> &NatsSettings {
@@ -184,10 +253,11 @@ impl Dispatcher {
             .subscribe(format!("{RESULT_SUBJECT_PREFIX}.{dispatch}"))
             .await
             .map_err(|e| unavailable(format!("cannot subscribe to results: {e}")))?;
-        let task_subject = format!("{TASK_SUBJECT_PREFIX}.{dispatch}");
+        let task_subject = format!("{TASK_SUBJECT_PREFIX}.{}.{dispatch}", self.run);
         let message = |task: usize| {
             let first = task * chunk;
             let header = TaskHeader {
+                run: self.run.clone(),
                 dispatch: dispatch.clone(),
                 task: task as u64,
                 kind: job.kind,
@@ -196,7 +266,7 @@ impl Dispatcher {
             };
             bytes::Bytes::from(encode(&header, &job.spec))
         };
-        tracing::info!(%dispatch, kind = ?job.kind, indices = n, tasks, chunk, "dispatching a job to the workers");
+        tracing::info!(%dispatch, run = %self.run, kind = ?job.kind, indices = n, tasks, chunk, "dispatching a job to the workers");
         // The job's time limit counts from now, as from a local job's first task.
         cancel.start_clock();
         let mut published = 0usize; // tasks published (in order)
@@ -281,7 +351,12 @@ impl Dispatcher {
                     if let Some(e) = header.error {
                         break Err(JobError::from(e));
                     }
-                    cancel.task_done();
+                    // The workers' work counts in this service's counters once per task
+                    // (duplicates were dropped above), as the local job's would.
+                    match (header.work, cancel.counters()) {
+                        (Some(work), Some(counters)) => work.add_to(counters),
+                        _ => cancel.task_done(),
+                    }
                     waiting.insert(task, values.to_vec());
                 }
             }
@@ -365,7 +440,7 @@ impl Dispatcher {
             if let Ok(stream) = self.js.get_stream(TASK_STREAM).await {
                 let _ = stream
                     .purge()
-                    .filter(format!("{TASK_SUBJECT_PREFIX}.{dispatch}"))
+                    .filter(format!("{TASK_SUBJECT_PREFIX}.{}.{dispatch}", self.run))
                     .await;
             }
         })

@@ -10,8 +10,10 @@
 use serde::{Deserialize, Serialize};
 
 use crate::jobs::impact_map::{direct_node, DirectNode};
+use crate::jobs::parameter_map::{map_node, map_row, Node as MapNode};
 use crate::jobs::sweep::sweep_point;
 use crate::jobs::{Cancel, ImpactMapSpec, JobError, SweepPoint, SweepSpec, WorkCounters};
+use crate::jobs::{ParameterMapSpec, TrajectoryOptions};
 use crate::model::GearPair;
 use crate::solve::SolverStats;
 
@@ -23,11 +25,19 @@ pub enum TaskKind {
     Sweep,
     /// Nodes of a direct impact map (spec: `ImpactMapSpec` with its model resolved).
     ImpactMapDirect,
+    /// Nodes of an independent parameter map, row after row (spec: `ParameterMapTaskSpec`).
+    ParameterMapNode,
+    /// Rows of a `continuation` parameter map (spec: `ParameterMapTaskSpec`).
+    ParameterMapRow,
 }
 
 /// The first line of a task message.
 #[derive(Debug, Clone, PartialEq, Eq, Serialize, Deserialize)]
 pub struct TaskHeader {
+    /// The server run (one start of a `geardyn --nats`) that published the task: once it
+    /// is retired (the server stopped, or started again), its tasks are skipped.
+    #[serde(default)]
+    pub run: String,
     /// The dispatch (one parallel phase of one job) the task belongs to.
     pub dispatch: String,
     /// The task's number within its dispatch: its identity (duplicates share it).
@@ -46,6 +56,37 @@ pub struct ResultHeader {
     /// Set when the task failed; then no value lines follow.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub error: Option<WireError>,
+    /// The work the task did, for the server's work counters (as if done locally).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub work: Option<TaskWork>,
+}
+
+/// A task's work as the server's `WorkCounters` count it: the pool tasks the local job
+/// would have run for its indices (one per index), the trajectories and mesh periods.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq, Serialize, Deserialize)]
+pub struct TaskWork {
+    pub tasks: u64,
+    pub trajectories: u64,
+    pub periods: u64,
+}
+
+impl TaskWork {
+    /// What `counters` counted (a task's own counters, fresh for it).
+    pub fn of(counters: &WorkCounters) -> TaskWork {
+        use std::sync::atomic::Ordering::Relaxed;
+        TaskWork {
+            tasks: counters.tasks.load(Relaxed),
+            trajectories: counters.trajectories.load(Relaxed),
+            periods: counters.periods.load(Relaxed),
+        }
+    }
+
+    /// Adds this work to `counters`.
+    pub fn add_to(&self, counters: &WorkCounters) {
+        use std::sync::atomic::Ordering::Relaxed;
+        counters.tasks.fetch_add(self.tasks, Relaxed);
+        counters.add(self.trajectories, self.periods);
+    }
 }
 
 /// A job error as it crosses the wire (the kinds a per-index computation can end with).
@@ -133,6 +174,60 @@ impl WireValue for DirectNode {
     }
 }
 
+impl WireValue for MapNode {
+    fn to_wire(&self) -> Vec<u8> {
+        serde_json::to_vec(self).expect("nodes serialise")
+    }
+    fn from_wire(bytes: &[u8]) -> Result<Self, String> {
+        serde_json::from_slice(bytes).map_err(|e| e.to_string())
+    }
+}
+
+impl WireValue for Vec<MapNode> {
+    fn to_wire(&self) -> Vec<u8> {
+        serde_json::to_vec(self).expect("rows serialise")
+    }
+    fn from_wire(bytes: &[u8]) -> Result<Self, String> {
+        serde_json::from_slice(bytes).map_err(|e| e.to_string())
+    }
+}
+
+/// A parameter map's task spec: the request and its prepared base model.
+#[derive(Debug, Clone, Serialize, Deserialize)]
+pub struct ParameterMapTaskSpec {
+    pub spec: ParameterMapSpec,
+    pub base: GearPair,
+    /// The job's index 0: the first node (`ParameterMapNode`) or row (`ParameterMapRow`)
+    /// not yet computed (a job resumed after its stored rows).
+    pub first: u64,
+}
+
+/// A prepared parameter map as the workers get it; `kind` says whether a task's indices
+/// are nodes or (for `continuation`) rows.
+pub fn parameter_map_remote(
+    spec: &ParameterMapSpec,
+    base: &GearPair,
+    kind: TaskKind,
+    first: u64,
+) -> Result<super::RemoteJob, JobError> {
+    let task = ParameterMapTaskSpec {
+        spec: spec.clone(),
+        base: base.clone(),
+        first,
+    };
+    let per_node = spec.effective_run_settings(base).periods();
+    let nodes_per_index = match kind {
+        TaskKind::ParameterMapRow => spec.x_parameter.points.max(1),
+        _ => 1,
+    };
+    Ok(super::RemoteJob {
+        kind,
+        spec: serde_json::to_vec(&task).map_err(|e| JobError::Internal(e.to_string()))?,
+        periods_per_index: per_node.saturating_mul(nodes_per_index),
+        result_bytes_per_index: 320u64.saturating_mul(nodes_per_index),
+    })
+}
+
 /// A sweep's task spec: the request and its prepared model (a geometry stiffness resolved).
 #[derive(Debug, Clone, Serialize, Deserialize)]
 pub struct SweepTaskSpec {
@@ -195,6 +290,8 @@ pub fn impact_map_remote(
 pub enum PreparedTask {
     Sweep(SweepTaskSpec),
     ImpactMapDirect(ImpactMapTaskSpec, crate::model::GearEquation),
+    /// The spec, the axes' values, and whether the indices are rows.
+    ParameterMap(ParameterMapTaskSpec, Vec<f64>, Vec<f64>, bool),
 }
 
 impl PreparedTask {
@@ -208,6 +305,15 @@ impl PreparedTask {
                     serde_json::from_slice(spec).map_err(|e| e.to_string())?;
                 let eq = task.spec.model.equation();
                 PreparedTask::ImpactMapDirect(task, eq)
+            }
+            TaskKind::ParameterMapNode | TaskKind::ParameterMapRow => {
+                let task: ParameterMapTaskSpec =
+                    serde_json::from_slice(spec).map_err(|e| e.to_string())?;
+                let (xs, ys) = (
+                    task.spec.x_parameter.values(),
+                    task.spec.y_parameter.values(),
+                );
+                PreparedTask::ParameterMap(task, xs, ys, kind == TaskKind::ParameterMapRow)
             }
         })
     }
@@ -233,6 +339,22 @@ impl PreparedTask {
             PreparedTask::ImpactMapDirect(task, eq) => {
                 let k = (task.first_node + i) as usize;
                 direct_node(&task.spec, eq, k, cancel, counters).map(|n| n.to_wire())
+            }
+            PreparedTask::ParameterMap(task, xs, ys, rows) => {
+                let axes = (xs.as_slice(), ys.as_slice());
+                let opts = TrajectoryOptions::default();
+                let k = (task.first + i) as usize;
+                if *rows {
+                    map_row(&task.spec, &task.base, axes, opts, k, cancel, counters)
+                        .map(|r| r.to_wire())
+                } else {
+                    let ij = (k % xs.len().max(1), k / xs.len().max(1));
+                    let initial = task.spec.initial;
+                    map_node(
+                        &task.spec, &task.base, axes, opts, ij, initial, cancel, counters,
+                    )
+                    .map(|n| n.to_wire())
+                }
             }
         }
     }
@@ -300,6 +422,7 @@ mod tests {
     #[test]
     fn messages_split_at_the_first_newline() {
         let h = TaskHeader {
+            run: "r".into(),
             dispatch: "d".into(),
             task: 3,
             kind: TaskKind::ImpactMapDirect,
@@ -311,6 +434,42 @@ mod tests {
         assert_eq!(back, h);
         assert_eq!(rest, b"{\"a\":1}\n{\"b\":2}");
         assert!(decode::<TaskHeader>(b"not json\n").is_err());
+    }
+
+    #[test]
+    fn a_tasks_work_is_added_to_the_servers_counters() {
+        let task = WorkCounters::default();
+        task.add(3, 1200);
+        task.tasks
+            .fetch_add(3, std::sync::atomic::Ordering::Relaxed);
+        let work = TaskWork::of(&task);
+        assert_eq!(
+            work,
+            TaskWork {
+                tasks: 3,
+                trajectories: 3,
+                periods: 1200
+            }
+        );
+        let header = ResultHeader {
+            dispatch: "d".into(),
+            task: 0,
+            error: None,
+            work: Some(work),
+        };
+        let back: ResultHeader =
+            serde_json::from_slice(&serde_json::to_vec(&header).unwrap()).unwrap();
+        let server = WorkCounters::default();
+        server.add(1, 10);
+        back.work.unwrap().add_to(&server);
+        assert_eq!(
+            TaskWork::of(&server),
+            TaskWork {
+                tasks: 3,
+                trajectories: 4,
+                periods: 1210
+            }
+        );
     }
 
     #[test]

@@ -17,7 +17,7 @@ use async_nats::jetstream::{self, AckKind};
 use futures_util::StreamExt;
 
 use super::server::ensure_queue;
-use super::wire::{decode, encode, PreparedTask, ResultHeader, TaskHeader, WireError};
+use super::wire::{decode, encode, PreparedTask, ResultHeader, TaskHeader, TaskWork, WireError};
 use super::{CANCEL_SUBJECT, RESULT_SUBJECT_PREFIX};
 use crate::jobs::{run_task, Cancel, CancelReason, JobError, WorkCounters};
 
@@ -32,6 +32,9 @@ pub struct WorkerOptions {
     /// Where to answer `GET /healthz` (200 while connected to NATS, else 503), for
     /// `geardyn healthcheck` as a container probe; None = no listener.
     pub health_addr: Option<String>,
+    /// On shutdown, how long the tasks in hand may take to finish; those still running
+    /// then are handed back (nak: redelivered at once to another worker).
+    pub shutdown_grace: Duration,
 }
 
 /// `GET /healthz` of a worker: 200 while its NATS connection is up.
@@ -66,37 +69,92 @@ pub struct WorkerCounters {
     pub indices_done: AtomicU64,
     pub tasks_cancelled: AtomicU64,
     pub tasks_skipped: AtomicU64,
+    /// Tasks handed back (nak) because the worker was stopping.
+    pub tasks_returned: AtomicU64,
 }
 
-/// The cancellation of each dispatch this worker has seen (tasks or a cancel message).
+/// A worker's shutdown, in two steps: `stopping` (take no new task, finish those in hand)
+/// and `abandon` (the grace is over: hand back the tasks still running).
+#[derive(Clone)]
+struct Shutdown {
+    stopping: tokio::sync::watch::Receiver<bool>,
+    abandon: tokio::sync::watch::Receiver<bool>,
+}
+
+impl Shutdown {
+    fn stopping(&self) -> bool {
+        *self.stopping.borrow()
+    }
+}
+
+/// The cancellation of each dispatch this worker has seen (tasks or a cancel message), and
+/// of each server run that was retired (its dispatches are all cancelled).
 #[derive(Default)]
 struct Dispatches {
-    by_id: Mutex<HashMap<String, (Cancel, Instant)>>,
+    by_id: Mutex<HashMap<String, Seen>>,
+}
+
+struct Seen {
+    cancel: Cancel,
+    /// The server run a dispatch belongs to (None for a run's own entry).
+    run: Option<String>,
+    at: Instant,
 }
 
 impl Dispatches {
     /// Dispatches not heard of for this long are forgotten.
     const KEEP: Duration = Duration::from_secs(3600);
 
-    fn cancel_of(&self, dispatch: &str) -> Cancel {
-        let mut map = self.by_id.lock().unwrap_or_else(|e| e.into_inner());
-        if map.len() > 1024 {
-            map.retain(|_, (_, seen)| seen.elapsed() < Self::KEEP);
-        }
-        let entry = map
-            .entry(dispatch.to_string())
-            .or_insert_with(|| (Cancel::new(), Instant::now()));
-        entry.1 = Instant::now();
-        entry.0.clone()
+    fn entry<'a>(map: &'a mut HashMap<String, Seen>, id: &str, run: Option<&str>) -> &'a mut Seen {
+        let seen = map.entry(id.to_string()).or_insert_with(|| Seen {
+            cancel: Cancel::new(),
+            run: run.map(String::from),
+            at: Instant::now(),
+        });
+        seen.at = Instant::now();
+        seen
     }
 
-    fn cancel(&self, dispatch: &str) {
-        self.cancel_of(dispatch).cancel_for(CancelReason::Requested);
+    /// The cancellation of `dispatch` of server run `run` (cancelled already when the run
+    /// was retired).
+    fn cancel_of(&self, dispatch: &str, run: &str) -> Cancel {
+        let mut map = self.by_id.lock().unwrap_or_else(|e| e.into_inner());
+        if map.len() > 1024 {
+            map.retain(|_, seen| seen.at.elapsed() < Self::KEEP);
+        }
+        let run_retired = !run.is_empty()
+            && map
+                .get(run)
+                .is_some_and(|r| r.run.is_none() && r.cancel.is_cancelled());
+        let cancel = Self::entry(&mut map, dispatch, Some(run)).cancel.clone();
+        if run_retired {
+            cancel.cancel_for(CancelReason::Requested);
+        }
+        cancel
+    }
+
+    /// Cancels the dispatch or server run `id` (a run: all its dispatches, now and later).
+    fn cancel(&self, id: &str) {
+        let mut map = self.by_id.lock().unwrap_or_else(|e| e.into_inner());
+        match map.get(id) {
+            Some(seen) => seen.cancel.cancel_for(CancelReason::Requested),
+            // Not seen as a dispatch: taken as a run id (a dispatch heard of later is
+            // cancelled by its `cancel_of` only if it names this run).
+            None => Self::entry(&mut map, id, None)
+                .cancel
+                .cancel_for(CancelReason::Requested),
+        }
+        for seen in map.values() {
+            if seen.run.as_deref() == Some(id) {
+                seen.cancel.cancel_for(CancelReason::Requested);
+            }
+        }
     }
 }
 
-/// Runs a worker until `shutdown` resolves. Tasks unacked then are redelivered to other
-/// workers after the ack wait.
+/// Runs a worker until `shutdown` resolves; then it takes no new task, lets the tasks in
+/// hand finish (their results published and acked) for up to `shutdown_grace`, hands back
+/// (nak, redelivered at once) those still running, and returns.
 pub async fn run_worker(
     options: WorkerOptions,
     shutdown: impl std::future::Future<Output = ()>,
@@ -140,6 +198,7 @@ pub async fn run_worker(
         tokio::spawn(async move {
             while let Some(msg) = cancels.next().await {
                 let dispatch = String::from_utf8_lossy(&msg.payload).to_string();
+                // A dispatch's id, or a retired server run's.
                 tracing::info!(%dispatch, "dispatch cancelled");
                 dispatches.cancel(&dispatch);
             }
@@ -147,18 +206,25 @@ pub async fn run_worker(
     }
     tracing::info!(url = %options.url, threads, "geardyn worker pulling tasks");
     let ack_wait = options.ack_wait;
+    let (stop_tx, stopping) = tokio::sync::watch::channel(false);
+    let (abandon_tx, abandon) = tokio::sync::watch::channel(false);
+    let stop = Shutdown { stopping, abandon };
     let mut slots = tokio::task::JoinSet::new();
     for _ in 0..threads {
         let (consumer, client, pool) = (consumer.clone(), client.clone(), pool.clone());
         let (dispatches, counters, work_counters) =
             (dispatches.clone(), counters.clone(), work_counters.clone());
+        let stop = stop.clone();
         slots.spawn(async move {
-            loop {
-                // One task at a time per slot: at most `threads` unacked per worker.
+            while !stop.stopping() {
+                // One task at a time per slot: at most `threads` unacked per worker. A
+                // pull request is never abandoned (a task it brings would wait for the
+                // ack wait): it runs to its expiry, and a task it brings while stopping
+                // is handed back.
                 let batch = consumer
                     .fetch()
                     .max_messages(1)
-                    .expires(Duration::from_secs(5))
+                    .expires(FETCH_EXPIRES)
                     .messages()
                     .await;
                 let mut batch = match batch {
@@ -171,6 +237,10 @@ pub async fn run_worker(
                 };
                 while let Some(msg) = batch.next().await {
                     let Ok(msg) = msg else { break };
+                    if stop.stopping() {
+                        return_task(&msg, &counters, "the worker is stopping").await;
+                        continue;
+                    }
                     handle(
                         msg,
                         &client,
@@ -179,22 +249,66 @@ pub async fn run_worker(
                         &counters,
                         &work_counters,
                         ack_wait,
+                        &stop,
                     )
                     .await;
                 }
             }
         });
     }
+    let grace = options.shutdown_grace;
     tokio::select! {
-        _ = shutdown => {
-            tracing::info!("worker stopping; unacked tasks go to other workers after the ack wait");
-        }
+        _ = shutdown => {}
         _ = slots.join_next() => {}
     }
-    slots.abort_all();
+    tracing::info!(
+        grace_s = grace.as_secs_f64(),
+        "worker stopping: no new tasks; finishing the tasks in hand"
+    );
+    let _ = stop_tx.send(true);
+    let all_done = async { while slots.join_next().await.is_some() {} };
+    if tokio::time::timeout(grace, all_done).await.is_err() {
+        // Tasks still running are handed back, then the slots end.
+        let _ = abandon_tx.send(true);
+        let rest = async { while slots.join_next().await.is_some() {} };
+        if tokio::time::timeout(FETCH_EXPIRES + Duration::from_secs(2), rest)
+            .await
+            .is_err()
+        {
+            slots.abort_all();
+        }
+    }
+    let _ = client.flush().await;
+    tracing::info!(
+        tasks_done = counters.tasks_done.load(Ordering::Relaxed),
+        tasks_returned = counters.tasks_returned.load(Ordering::Relaxed),
+        "worker stopped"
+    );
     Ok(())
 }
 
+/// How long one pull request waits for a task (also how long a stopping worker may wait
+/// for its pending pull requests to end).
+const FETCH_EXPIRES: Duration = Duration::from_secs(2);
+
+/// True once the shutdown grace is over (the guard of the watch is not held across an
+/// await, so the future stays `Send`).
+async fn abandoned(abandon: &mut tokio::sync::watch::Receiver<bool>) -> bool {
+    abandon.wait_for(|a| *a).await.is_ok()
+}
+
+/// Hands a task back to the queue for immediate redelivery (to another worker).
+async fn return_task(msg: &jetstream::Message, counters: &WorkerCounters, why: &str) {
+    let (dispatch, task) = match decode::<TaskHeader>(&msg.payload) {
+        Ok((h, _)) => (h.dispatch, h.task),
+        Err(_) => (String::new(), u64::MAX),
+    };
+    let _ = msg.ack_with(AckKind::Nak(None)).await;
+    counters.tasks_returned.fetch_add(1, Ordering::Relaxed);
+    tracing::info!(%dispatch, task, outcome = "returned", why, "task handed back to the queue");
+}
+
+#[allow(clippy::too_many_arguments)]
 async fn handle(
     msg: jetstream::Message,
     client: &async_nats::Client,
@@ -203,6 +317,7 @@ async fn handle(
     counters: &WorkerCounters,
     work_counters: &Arc<WorkCounters>,
     ack_wait: Duration,
+    stop: &Shutdown,
 ) {
     let Ok((header, spec)) = decode::<TaskHeader>(&msg.payload) else {
         tracing::warn!("an unreadable task was dropped");
@@ -211,16 +326,18 @@ async fn handle(
     };
     // How many times JetStream has delivered this task (more than 1: redelivered).
     let deliveries = msg.info().map(|i| i.delivered).unwrap_or(1);
-    let cancel = dispatches.cancel_of(&header.dispatch);
-    let (dispatch, task) = (header.dispatch.clone(), header.task);
+    let cancel = dispatches.cancel_of(&header.dispatch, &header.run);
+    let (dispatch, run, task) = (header.dispatch.clone(), header.run.clone(), header.task);
     if cancel.is_cancelled() {
         counters.tasks_skipped.fetch_add(1, Ordering::Relaxed);
-        tracing::info!(%dispatch, task, outcome = "skipped", "task of a cancelled dispatch");
+        tracing::info!(%dispatch, run = %header.run, task, outcome = "skipped", "task of a cancelled dispatch or a retired server run");
         let _ = msg.ack().await;
         return;
     }
     let spec = spec.to_vec();
-    let (pool2, cancel2, wc) = (pool.clone(), cancel.clone(), work_counters.clone());
+    // This task's own counters: sent back with its result, for the server's /metrics.
+    let task_counters = Arc::new(WorkCounters::default());
+    let (pool2, cancel2, wc) = (pool.clone(), cancel.clone(), task_counters.clone());
     let kind = header.kind;
     let (first, last) = (header.first, header.last);
     let mut work = tokio::task::spawn_blocking(move || {
@@ -229,6 +346,8 @@ async fn handle(
         let mut lines = Vec::new();
         for i in first..last {
             let value = run_task(&pool2, &cancel2, || prepared.compute(i, &cancel2, &wc))?;
+            // One pool task per index, as the local job runs them.
+            wc.tasks.fetch_add(1, Ordering::Relaxed);
             if !lines.is_empty() {
                 lines.push(b'\n');
             }
@@ -239,10 +358,16 @@ async fn handle(
     // Progress acks keep a long task from being redelivered while it computes.
     let mut progress = tokio::time::interval((ack_wait / 3).max(Duration::from_millis(100)));
     progress.tick().await;
+    let mut abandon = stop.abandon.clone();
     let result = loop {
         tokio::select! {
             r = &mut work => break r.unwrap_or_else(|e| Err(JobError::Internal(e.to_string()))),
             _ = progress.tick() => { let _ = msg.ack_with(AckKind::Progress).await; }
+            true = abandoned(&mut abandon) => {
+                // The computation is left to die with the process.
+                return_task(&msg, counters, "the shutdown grace is over").await;
+                return;
+            }
         }
     };
     if cancel.is_cancelled() {
@@ -266,11 +391,14 @@ async fn handle(
         Err(e) => (Some(WireError::from(&e)), Vec::new()),
     };
     let failed = error.is_some();
+    let work = TaskWork::of(&task_counters);
+    work.add_to(work_counters);
     let reply = encode(
         &ResultHeader {
             dispatch: dispatch.clone(),
             task,
             error,
+            work: Some(work),
         },
         &body,
     );
@@ -289,6 +417,30 @@ async fn handle(
             .indices_done
             .fetch_add(last - first, Ordering::Relaxed)
             + (last - first);
-        tracing::info!(%dispatch, task, first, last, outcome = "done", deliveries, tasks_done = done, indices_done = indices, "task done");
+        tracing::info!(%dispatch, %run, task, first, last, outcome = "done", deliveries, tasks_done = done, indices_done = indices, "task done");
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_retired_run_cancels_its_dispatches_seen_before_and_after_and_no_others() {
+        let d = Dispatches::default();
+        let old_a = d.cancel_of("a", "old");
+        let new_b = d.cancel_of("b", "new");
+        d.cancel("old");
+        assert!(old_a.is_cancelled(), "a dispatch of the run, seen before");
+        assert!(!new_b.is_cancelled(), "another run's dispatch");
+        assert!(
+            d.cancel_of("c", "old").is_cancelled(),
+            "a dispatch of the run, first seen after its retirement"
+        );
+        assert!(!d.cancel_of("d", "new").is_cancelled());
+        // A dispatch cancelled by its own id leaves its run's other dispatches alone.
+        d.cancel("b");
+        assert!(new_b.is_cancelled());
+        assert!(!d.cancel_of("d", "new").is_cancelled());
     }
 }

@@ -170,6 +170,12 @@ impl Cancel {
         }
     }
 
+    /// The service's counters this job counts its tasks in (a distributed job adds the
+    /// work its workers report there).
+    pub fn counters(&self) -> Option<&WorkCounters> {
+        self.inner.counters.as_deref()
+    }
+
     /// Called by the scheduler when one of the job's tasks has finished.
     pub fn task_done(&self) {
         if let Some(c) = &self.inner.counters {

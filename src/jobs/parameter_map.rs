@@ -12,10 +12,7 @@ use utoipa::ToSchema;
 use super::attractors::{exact_where_possible, search, AttractorOptions};
 use super::run_settings::request_spec;
 use super::simulation::{check_initial, run_trajectory, Trajectory, TrajectoryOptions};
-use super::{
-    for_each_ordered, Cancel, ImpactCounts, JobError, Limits, RunSettings, SweepParameter,
-    WorkCounters,
-};
+use super::{Cancel, ImpactCounts, JobError, Limits, RunSettings, SweepParameter, WorkCounters};
 use crate::analysis::{monodromy, ImpactState, Motion};
 use crate::model::{GearPair, Problems};
 use crate::solve::{RunLimits, SolverStats};
@@ -348,14 +345,18 @@ impl ParameterMapSpec {
     }
 }
 
-/// What a row keeps of a node.
-struct Node {
+/// What a row keeps of a node (Serialize: it also comes back from `geardyn worker`, see
+/// `distributed::wire`; a non-finite f64 goes as `null`, as in the map's own JSON).
+#[derive(Debug, Serialize, Deserialize)]
+pub(crate) struct Node {
     motion: Motion,
     impact: Option<ImpactState>,
     lyapunov: Option<f64>,
     x_min: Option<f64>,
     x_max: Option<f64>,
     transient_periods_used: u64,
+    /// Only the node after it along its row (in the same task) uses it.
+    #[serde(skip)]
     final_state: [f64; 2],
     stats: SolverStats,
     /// With attractors: their number and the largest basin fraction.
@@ -411,6 +412,57 @@ fn run_node(
         _ => t.lyapunov_exponent,
     };
     Ok(Node::of_trajectory(t, lyapunov))
+}
+
+/// Node (i, j) of a map from `initial` (`xs`, `ys` the axes' values, `base` the prepared
+/// model): what the local job and `geardyn worker` compute for it.
+#[allow(clippy::too_many_arguments)]
+pub(crate) fn map_node(
+    spec: &ParameterMapSpec,
+    base: &GearPair,
+    (xs, ys): (&[f64], &[f64]),
+    opts: TrajectoryOptions,
+    (i, j): (usize, usize),
+    initial: [f64; 2],
+    cancel: &Cancel,
+    counters: &WorkCounters,
+) -> Result<Node, JobError> {
+    if cancel.is_cancelled() {
+        return Err(cancel.error());
+    }
+    let m = spec.node_model(base, xs[i], ys[j]).expect("validated");
+    let rs = spec.effective_run_settings(&m);
+    let n = run_node(&m, &rs, initial, opts, cancel)?;
+    counters.add(
+        1,
+        n.transient_periods_used.max(rs.transient_periods) + rs.record_periods,
+    );
+    Ok(n)
+}
+
+/// Row j of a `continuation` map: each node from its left neighbour's final state.
+pub(crate) fn map_row(
+    spec: &ParameterMapSpec,
+    base: &GearPair,
+    axes: (&[f64], &[f64]),
+    opts: TrajectoryOptions,
+    j: usize,
+    cancel: &Cancel,
+    counters: &WorkCounters,
+) -> Result<Vec<Node>, JobError> {
+    let nx = axes.0.len();
+    let mut state = spec.initial;
+    let mut out = Vec::with_capacity(nx);
+    for i in 0..nx {
+        let n = map_node(spec, base, axes, opts, (i, j), state, cancel, counters)?;
+        state = if n.motion == Motion::Unbounded {
+            spec.initial
+        } else {
+            n.final_state
+        };
+        out.push(n);
+    }
+    Ok(out)
 }
 
 /// A node of an attractor-counting map: the attractors that did not escape and whose basin
@@ -505,18 +557,16 @@ pub fn parameter_map_from(
     let ys = spec.y_parameter.values();
     let nx = xs.len();
     let model_at = |i: usize, j: usize| spec.node_model(&base, xs[i], ys[j]).expect("validated");
-    let node = |i: usize, j: usize, initial: [f64; 2]| -> Result<Node, JobError> {
-        if cancel.is_cancelled() {
-            return Err(cancel.error());
+    let axes = (xs.as_slice(), ys.as_slice());
+    // Distributed over `geardyn worker`s when the service runs with `--nats` (the wire
+    // carries the production trajectory options only).
+    let remote = |kind, first: usize| {
+        if opts == TrajectoryOptions::default() {
+            crate::distributed::wire::parameter_map_remote(spec, &base, kind, first as u64)
+                .map(Some)
+        } else {
+            Ok(None)
         }
-        let m = model_at(i, j);
-        let rs = spec.effective_run_settings(&m);
-        let n = run_node(&m, &rs, initial, opts, cancel)?;
-        counters.add(
-            1,
-            n.transient_periods_used.max(rs.transient_periods) + rs.record_periods,
-        );
-        Ok(n)
     };
     let mut motions = MotionCounts::default();
     let mut impacts = ImpactCounts::default();
@@ -603,35 +653,27 @@ pub fn parameter_map_from(
         }
     } else if spec.continuation {
         // One task per row: the nodes of a row depend on each other.
-        for_each_ordered(
+        crate::distributed::for_each_ordered(
             pool,
             ys.len() - first_row,
             cancel,
-            |j| {
-                let j = first_row + j;
-                let mut state = spec.initial;
-                let mut out = Vec::with_capacity(nx);
-                for i in 0..nx {
-                    let n = node(i, j, state)?;
-                    state = if n.motion == Motion::Unbounded {
-                        spec.initial
-                    } else {
-                        n.final_state
-                    };
-                    out.push(n);
-                }
-                Ok(out)
-            },
+            || remote(crate::distributed::TaskKind::ParameterMapRow, first_row),
+            |j| map_row(spec, &base, axes, opts, first_row + j, cancel, counters),
             |j, nodes| finish_row(first_row + j, nodes),
         )?;
     } else {
         let mut current = Vec::with_capacity(nx);
         let first = first_row * nx;
-        for_each_ordered(
+        crate::distributed::for_each_ordered(
             pool,
             nx * ys.len() - first,
             cancel,
-            |k| node((first + k) % nx, (first + k) / nx, spec.initial),
+            || remote(crate::distributed::TaskKind::ParameterMapNode, first),
+            |k| {
+                let k = first + k;
+                let ij = (k % nx, k / nx);
+                map_node(spec, &base, axes, opts, ij, spec.initial, cancel, counters)
+            },
             |k, n| {
                 let k = first + k;
                 current.push(n);
