@@ -3,8 +3,8 @@
 #   docker compose -f deploy/compose.yaml up --build --scale worker=4
 #
 # The server listens on localhost:8080 (anonymous, for a trial on one machine: put API keys
-# in front of anything else, see the README). Independent sweeps and direct impact maps run
-# on the workers; everything else on the server's own pool.
+# in front of anything else, see the README). Independent sweeps, direct impact maps and
+# parameter maps run on the workers; everything else on the server's own pool.
 name: geardyn
 
 services:
@@ -50,6 +50,10 @@ services:
       GEARDYN_NATS_ACK_WAIT_S: "30"
       # 0 = one compute thread per core of the container.
       GEARDYN_THREADS: "0"
+      # `docker compose stop` sends SIGTERM: the tasks in hand finish (or go back to the
+      # queue) within this, under the stop_grace_period below.
+      GEARDYN_WORKER_SHUTDOWN_GRACE_S: "20"
+    stop_grace_period: 30s
     depends_on:
       nats:
         condition: service_healthy

@@ -20,8 +20,10 @@ spec:
       securityContext:
         runAsNonRoot: true
         runAsUser: 10001
-      # A worker stopped mid-task leaves it unacked: it is redelivered after the ack wait.
-      terminationGracePeriodSeconds: 10
+      # On SIGTERM a worker takes no new task and finishes those in hand for up to
+      # GEARDYN_WORKER_SHUTDOWN_GRACE_S (20), then hands the rest back (redelivered at
+      # once), and exits 0: the pod's grace is longer than that plus the pull expiry (2 s).
+      terminationGracePeriodSeconds: 30
       containers:
         - name: worker
           image: geardyn:latest
@@ -31,6 +33,8 @@ spec:
               value: nats://nats.geardyn.svc:4222
             - name: GEARDYN_NATS_ACK_WAIT_S
               value: "30"
+            - name: GEARDYN_WORKER_SHUTDOWN_GRACE_S
+              value: "20"
             # As many compute threads as the CPUs requested below.
             - name: GEARDYN_THREADS
               value: "4"
