@@ -35,7 +35,8 @@ struct Cli {
     #[arg(long, env = "GEARDYN_THREADS", default_value_t = 0, global = true)]
     threads: usize,
     /// NATS server (JetStream enabled), e.g. nats://127.0.0.1:4222: the server then sends
-    /// the work of independent sweeps and direct impact maps to `geardyn worker`s; a worker
+    /// the work of independent sweeps, direct impact maps and parameter maps to
+    /// `geardyn worker`s; a worker
     /// pulls it from there. Without it everything runs in-process.
     #[arg(long, env = "GEARDYN_NATS_URL", global = true)]
     nats: Option<String>,
@@ -352,7 +353,7 @@ async fn serve(cli: Cli) -> Result<(), String> {
         let dispatcher =
             Dispatcher::connect(url, cli.nats_settings(), tokio::runtime::Handle::current())
                 .await?;
-        tracing::info!(%url, run = dispatcher.run_id(), "distributed: independent sweeps and direct impact maps run on the NATS workers");
+        tracing::info!(%url, run = dispatcher.run_id(), "distributed: independent sweeps, direct impact maps and parameter maps run on the NATS workers");
         // The tasks of this server's previous run (killed mid-job) are purged before its
         // stored jobs resume under this one.
         if let Err(e) = dispatcher.take_over(&cli.data_dir.join("nats-run")).await {

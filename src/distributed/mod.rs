@@ -1,7 +1,8 @@
 //! Distributed jobs on NATS JetStream (`--nats URL`): the per-index work of the kinds that
-//! are independent per index (independent sweeps, direct impact maps) goes to a JetStream
-//! work-queue stream as tasks (data, not closures: the kind, the prepared spec as JSON and a
-//! range of indices); `geardyn worker` processes pull them, run the same per-index function
+//! are independent per index (independent sweeps, direct impact maps, parameter maps' nodes
+//! or rows) goes to a JetStream work-queue stream as tasks (data, not closures: the kind,
+//! the prepared spec as JSON and a range of indices); `geardyn worker` processes pull them,
+//! run the same per-index function
 //! the local job runs, and send the serialised results back on a per-dispatch subject; the
 //! server reassembles them in index order and hands them to the job's `emit` exactly as the
 //! local scheduler would. Without `--nats` nothing here is used.
