@@ -1,7 +1,8 @@
 //! Distributed jobs on NATS JetStream (`--nats URL`): the per-index work of the kinds that
-//! are independent per index (independent sweeps, direct impact maps) goes to a JetStream
-//! work-queue stream as tasks (data, not closures: the kind, the prepared spec as JSON and a
-//! range of indices); `geardyn worker` processes pull them, run the same per-index function
+//! are independent per index (independent sweeps, direct impact maps, parameter maps' nodes
+//! or rows) goes to a JetStream work-queue stream as tasks (data, not closures: the kind,
+//! the prepared spec as JSON and a range of indices); `geardyn worker` processes pull them,
+//! run the same per-index function
 //! the local job runs, and send the serialised results back on a per-dispatch subject; the
 //! server reassembles them in index order and hands them to the job's `emit` exactly as the
 //! local scheduler would. Without `--nats` nothing here is used.
@@ -30,8 +31,8 @@ use crate::jobs::{Cancel, JobError};
 
 /// The work-queue stream of tasks.
 pub const TASK_STREAM: &str = "GEARDYN_TASKS";
-/// Tasks are published on `TASK_SUBJECT_PREFIX.<dispatch id>` (so a cancelled dispatch's
-/// queued tasks can be purged by subject).
+/// Tasks are published on `TASK_SUBJECT_PREFIX.<server run>.<dispatch id>` (so the queued
+/// tasks of a cancelled dispatch, or of a server run that is over, can be purged by subject).
 pub const TASK_SUBJECT_PREFIX: &str = "geardyn.tasks";
 /// The durable pull consumer all workers share.
 pub const WORKER_CONSUMER: &str = "geardyn-workers";
