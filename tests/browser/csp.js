@@ -4,7 +4,8 @@
 //   node --experimental-websocket tests/browser/csp.js http://127.0.0.1:PORT
 //
 // Every `securitypolicyviolation` event of the page is recorded from before its first
-// byte is parsed. The page must load, run a simulation and draw it with no violation;
+// byte is parsed. The page must load, run a simulation and draw it, then a physical pair's
+// simulation and speed sweep (tables, the frequency-response figure), with no violation;
 // then an injected inline script (not in the policy) must be refused and reported, which
 // shows that the policy is enforced and that a violation would be seen. Exits non-zero
 // on any failure.
@@ -107,6 +108,21 @@ async function main() {
   await waitFor(`document.getElementById('status').dataset.state === 'done'`, 20000, "the simulation");
   check(Number(await evaluate(`Number(document.getElementById('phase-portrait').dataset.pointsDrawn || 0)`)) > 0, "the simulation is drawn under the policy");
   check((await violations()) === "[]", `no CSP violation while it runs (${await violations()})`);
+
+  // A physical gear pair: its tables, and a speed sweep whose frequency-response figure is
+  // shown from a blob: URL, all under the policy.
+  await set("model-kind", "physical");
+  await evaluate(`(document.getElementById('status').dataset.state = 'idle', document.getElementById('run-simulation').click(), true)`);
+  await waitFor(`document.getElementById('status').dataset.state === 'done'`, 30000, "the physical simulation");
+  check((await evaluate(`document.querySelectorAll('#physical-outputs tbody tr').length`)) > 10, "the physical outputs are listed under the policy");
+  await set("parameter", "speed_rpm");
+  await set("start", "2000");
+  await set("stop", "6000");
+  await set("points", "3");
+  await evaluate(`(document.getElementById('status').dataset.state = 'idle', document.getElementById('run-sweep').click(), true)`);
+  await waitFor(`document.getElementById('status').dataset.state === 'done'`, 30000, "the speed sweep");
+  check((await evaluate(`document.getElementById('frequency-response-img').naturalWidth`)) > 0, "the frequency-response figure is shown under the policy");
+  check((await violations()) === "[]", `no CSP violation with a physical pair (${await violations()})`);
 
   // A control: inline code that is not the page's own is refused, and reported.
   await evaluate(`(() => { const s = document.createElement('script'); s.textContent = 'window.__injected = true;'; document.body.appendChild(s); return true; })()`);

@@ -12,8 +12,12 @@
 // link to the API docs; a continuation overlaid on a sweep (dashed where unstable, the
 // period doubling marked), a small parameter map, the attractors at the paper's point (three),
 // a sweep with attractors, and a sweep job followed across a page reload, a job cancelled and
-// an impact map as a job — checking after every run that the page is no wider than its
-// viewport, and saves a screenshot of each (SHOT's name with the panel's appended).
+// an impact map as a job; a physical gear pair (its resolved model, K_v, regime, DTE and mesh
+// frequency checked against the API's answer to the same body and z₁ n₁/60), a speed sweep up
+// and down with its frequency-response figure (every row's K_v and ISO K_v the API's), a
+// torque sweep, a parameter map counting attractors (every node's count the API's), the
+// basins figure and the advanced JSON — checking after every run that the page is no wider
+// than its viewport, and saves a screenshot of each (SHOT's name with the panel's appended).
 // Exits non-zero on any failure.
 "use strict";
 const { spawn } = require("child_process");
@@ -405,6 +409,156 @@ async function main() {
   check(Number(await evaluate(`document.getElementById('impact-map').dataset.cellsDrawn`)) === 48, `the impact-map job's result is drawn (${await evaluate("document.getElementById('status').textContent")})`);
   await fitsViewport("the jobs");
   await panelShot("jobs");
+
+  // ---- a physical gear pair (issue 15): its resolved model and outputs, as the API answers ----
+  await click("reset-preset");
+  await setValue("model-kind", "physical");
+  check(await evaluate(`document.getElementById('dimensionless-fields').hidden && !document.getElementById('physical-fields').hidden`), "the physical model shows its own fields");
+  await setValue("transient", "100");
+  await setValue("record", "16");
+  await setValue("max-period", "8");
+  await setValue("ph-speed", "1500");
+  await setValue("ph-torque", "80");
+  await runAndWait("run-simulation", "a simulation of a physical gear pair", 30000);
+  const quantity = (table, q) => evaluate(`(() => { const r = document.querySelector('#${table} tr[data-quantity="${q}"]'); return r ? r.cells[1].textContent : null; })()`);
+  const body = await evaluate(`window.geardyn.simulationRequest()`);
+  check(body.model.kind === "physical" && body.model.speed_rpm === 1500 && body.model.torque_nm === 80 && body.model.gears.z1 === 34, `the request carries the physical pair (${JSON.stringify(body.model)})`);
+  const direct = await (await fetch(`${base}/v1/simulations`, { method: "POST", headers: { "Content-Type": "application/json", Accept: "application/json" }, body: JSON.stringify(body) })).json();
+  // The table shows 6 significant digits: equal to the API's number to that precision.
+  const near = (text, v) => typeof v === "number" && Number.isFinite(Number(text)) && Math.abs(Number(text) - v) <= 5e-6 * Math.abs(v);
+  const kv = await quantity("physical-outputs", "K_v dynamic factor");
+  check(near(kv, direct.physical.dynamic_factor), `K_v in the table (${kv}) is the API's (${direct.physical.dynamic_factor})`);
+  const regime = await quantity("physical-outputs", "regime");
+  check(regime === direct.physical.regime, `the regime in the table (${regime}) is the API's (${direct.physical.regime})`);
+  const p2p = await quantity("physical-outputs", "DTE peak-to-peak");
+  check(near(p2p, direct.physical.dte_peak_to_peak_um), `the DTE peak-to-peak (${p2p} µm) is the API's (${direct.physical.dte_peak_to_peak_um})`);
+  // The mesh frequency is z₁ n₁/60 = 34 · 1500/60 = 850 Hz; Ω is the API's resolution.
+  const fmesh = await quantity("dimensionless-model", "mesh frequency");
+  check(Number(fmesh) === 850, `the mesh frequency is z₁ n₁/60 = 850 Hz (${fmesh})`);
+  const omega = await quantity("dimensionless-model", "Ω (mesh / natural frequency)");
+  check(near(omega, direct.dimensionless_model.model.omega), `Ω in the table (${omega}) is the API's (${direct.dimensionless_model.model.omega})`);
+  const km = await quantity("dimensionless-model", "k_m mean mesh stiffness");
+  check(near(km, direct.dimensionless_model.conversion.mean_mesh_stiffness_n_per_m), `k_m in the table (${km}) is the API's`);
+  const orders = await evaluate(`Array.from(document.querySelectorAll('#dte-spectrum tbody tr')).map((r) => r.cells[0].textContent)`);
+  check(orders.length === 8 && orders[0] === "1×", `the DTE spectrum lists mesh orders 1× … 8× (${orders})`);
+  // Every number in the tables has at most 6 significant digits (no float noise).
+  const noisy = await evaluate(`Array.from(document.querySelectorAll('#physical-result td')).flatMap((td) => td.textContent.match(/\\d+(\\.\\d+)?/g) || []).filter((t) => t.replace('.', '').replace(/^0+/, '').length > 6)`);
+  check(noisy.length === 0, `the physical tables' numbers are formatted (${JSON.stringify(noisy)})`);
+  await fitsViewport("a physical simulation");
+  await panelShot("physical");
+  // Given inertias instead of discs, and a bad torque shown beside its field, with its unit.
+  await setValue("ph-inertia-source", "given");
+  const given = await evaluate(`window.geardyn.simulationRequest().model`);
+  check(JSON.stringify(given.inertias_kg_m2) === "[0.0016,0.0016]" && given.density_kg_m3 === undefined, `given inertias are sent (${JSON.stringify(given.inertias_kg_m2)})`);
+  await setValue("ph-inertia-source", "discs");
+  await setValue("ph-torque", "-5");
+  await evaluate(`(document.getElementById('status').dataset.state = 'idle', true)`);
+  await click("run-simulation");
+  await waitFor(`document.getElementById('status').dataset.state === 'error'`, 10000, "the torque error");
+  const torqueError = await evaluate(`(document.querySelector('.field-error[data-error-for="model.torque_nm"]') || {}).textContent || ''`);
+  check(/N·m/.test(torqueError), `the torque's error is beside it, with its unit ("${torqueError}")`);
+  await setValue("ph-torque", "80");
+  // A bad tooth number of the physical pair is shown on the gear-geometry panel.
+  await setValue("z1", "3");
+  await evaluate(`(document.getElementById('status').dataset.state = 'idle', true)`);
+  await click("run-simulation");
+  await waitFor(`document.getElementById('status').dataset.state === 'error'`, 10000, "the z1 error");
+  check(!!(await evaluate(`document.querySelector('.field-error[data-error-for="gears.z1"]')`)), `model.gears.z1's error is beside the z1 field (${await evaluate("document.getElementById('status').textContent")})`);
+  await setValue("z1", "34");
+
+  // ---- a speed sweep of the physical pair, up and down, with its frequency response ----
+  await setValue("parameter", "speed_rpm");
+  await setValue("start", "2000");
+  await setValue("stop", "12000");
+  await setValue("points", "6");
+  await setValue("direction", "both");
+  await setChecked("continuation", true);
+  await runAndWait("run-sweep", "a speed sweep 2000 → 12000 rpm, up and down", 60000);
+  const sweepBody = await evaluate(`window.geardyn.sweepRequest()`);
+  const lines = (await (await fetch(`${base}/v1/sweeps`, { method: "POST", headers: { "Content-Type": "application/json", Accept: "application/x-ndjson" }, body: JSON.stringify(sweepBody) })).text())
+    .split("\n").filter((l) => l.trim()).map((l) => JSON.parse(l)).filter((l) => l.type === "point");
+  const table = await evaluate(`Array.from(document.querySelectorAll('#sweep-physical-table tbody tr')).map((r) => Array.from(r.cells).map((c) => c.textContent))`);
+  check(table.length === 12 && lines.length === 12, `the table lists the 12 points (${table.length}; the API streams ${lines.length})`);
+  check(table.every((r, i) => lines[i] && r[1] === lines[i].direction && near(r[2], lines[i].value) && r[3] === lines[i].physical.regime && near(r[6], lines[i].physical.dynamic_factor) && near(r[7], lines[i].physical.iso6336.dynamic_factor)),
+    `each row's pass, speed, regime, K_v and ISO K_v are the API's (${JSON.stringify(table.map((r) => r.slice(1, 8)))})`);
+  check(table.slice(0, 6).every((r) => r[1] === "up") && table.slice(6).every((r) => r[1] === "down"), "six points up, then six down");
+  const figure = await evaluate(`(() => { const img = document.getElementById('frequency-response-img'); const t = window.geardyn.figureText('frequencyResponse'); return [img.naturalWidth, t.includes('ISO 6336-1'), t.includes('rpm'), document.getElementById('frequency-response-link').download]; })()`);
+  check(figure[0] > 0 && figure[1] && figure[2] && figure[3] === "frequency-response.svg", `the frequency-response figure is shown, in rpm with the ISO 6336-1 curve, downloadable (${JSON.stringify(figure)})`);
+  await fitsViewport("a speed sweep");
+  await panelShot("speed-sweep");
+  // A torque sweep downwards.
+  await setValue("parameter", "torque_nm");
+  await setValue("start", "150");
+  await setValue("stop", "50");
+  await setValue("points", "3");
+  await setValue("direction", "up");
+  await setChecked("continuation", false);
+  await runAndWait("run-sweep", "a torque sweep 150 → 50 N·m", 60000);
+  const torque = await evaluate(`[document.getElementById('sweep-physical-parameter').textContent, Array.from(document.querySelectorAll('#sweep-physical-table tbody tr')).map((r) => r.cells[1].textContent + " " + r.cells[2].textContent)]`);
+  check(torque[0] === "T₁, N·m" && JSON.stringify(torque[1]) === JSON.stringify(["down 150", "down 100", "down 50"]), `the torque sweep's rows, falling (${JSON.stringify(torque)})`);
+  await fitsViewport("a torque sweep");
+
+  // ---- a parameter map counting attractors (issue 14): the counts are the API's ----
+  await click("reset-preset");
+  await setValue("pm-x-start", "1.2");
+  await setValue("pm-x-stop", "1.6");
+  await setValue("pm-x-points", "3");
+  await setValue("pm-y-start", "0.02");
+  await setValue("pm-y-stop", "0.04");
+  await setValue("pm-y-points", "2");
+  await setValue("transient", "100");
+  await setValue("record", "16");
+  await setValue("max-period", "8");
+  await setValue("map-method", "direct");
+  await setValue("nx", "4");
+  await setValue("ny", "3");
+  await setValue("pm-figure", "attractors");
+  check(await evaluate(`document.getElementById('pm-attractors').checked`), "choosing the attractor-count figure turns counting on");
+  await runAndWait("run-parameter-map", "a 3 × 2 parameter map counting attractors", 60000);
+  const mapBody = await evaluate(`window.geardyn.parameterMapRequest()`);
+  check(mapBody.figure === "attractors" && JSON.stringify(mapBody.attractors.grid) === "[4,3]" && mapBody.min_basin_fraction === 0.01, `the map's request counts attractors (${JSON.stringify(mapBody.attractors)})`);
+  const mapDirect = await (await fetch(`${base}/v1/parameter-maps`, { method: "POST", headers: { "Content-Type": "application/json", Accept: "application/json" }, body: JSON.stringify(mapBody) })).json();
+  const apiCounts = mapDirect.rows.flatMap((r) => r.attractor_count.map((c, i) => [c, r.largest_basin_fraction[i]]));
+  const nodeRows = await evaluate(`Array.from(document.querySelectorAll('#parameter-map-nodes tbody tr')).map((r) => [r.cells[5].textContent, r.cells[6].textContent])`);
+  check(nodeRows.length === 6 && nodeRows.every(([c, b], i) => Number(c) === apiCounts[i][0] && near(b.replace(" %", ""), 100 * apiCounts[i][1])),
+    `each node's attractor count and largest basin are the API's (${JSON.stringify(nodeRows)} vs ${JSON.stringify(apiCounts)})`);
+  const countLegend = await evaluate(`Array.from(document.querySelectorAll('#parameter-map-legend span')).map((s) => s.textContent)`);
+  const byCount = {};
+  for (const [c] of apiCounts) { const k = c === 1 ? "1 attractor" : c > 5 ? "more than 5" : c + " attractors"; byCount[k] = (byCount[k] || 0) + 1; }
+  check(JSON.stringify(countLegend.slice().sort()) === JSON.stringify(Object.entries(byCount).map(([k, n]) => `${k} (${n})`).sort()), `the legend counts the nodes by number of attractors (${JSON.stringify(countLegend)})`);
+  await runAndWait("parameter-map-svg", "the attractor-count map's SVG figure", 60000);
+  const countSvg = await evaluate(`window.geardyn.figureText('svg').includes('coexisting attractors')`);
+  check(countSvg && (await evaluate(`document.getElementById('svg-link').download`)) === "parameter-map.svg", "the attractor-count figure (coexisting attractors) can be downloaded");
+  await fitsViewport("a parameter map counting attractors");
+  await panelShot("attractor-count-map");
+  await setChecked("pm-attractors", false);
+  await setValue("pm-figure", "period");
+
+  // ---- the basins figure of POST /v1/attractors, and the other request fields ----
+  await runAndWait("attractors-svg", "the attractor basins' SVG figure", 60000);
+  check((await evaluate(`document.getElementById('svg-link').download`)) === "attractor-basins.svg" && (await evaluate(`document.getElementById('svg-figure-img').naturalWidth`)) > 0, "the basins can be downloaded as SVG");
+  await setValue("map-window", "whole");
+  await setValue("map-margin", "0.25");
+  const im = await evaluate(`window.geardyn.impactMapRequest()`);
+  check(im.window === "whole" && im.margin === 0.25 && im.map_periods === 4 && im.map_tolerance === 1e-6, `the impact map sends window, margin, map step, tolerance (${JSON.stringify(im)})`);
+  await setChecked("cont-use-initial", true);
+  await setValue("cont-period", "2");
+  await setValue("cont-solver", "run");
+  const cont = await evaluate(`window.geardyn.continuationRequest()`);
+  check(JSON.stringify(cont.initial) === "[0,0]" && cont.period === 2 && cont.max_period === 16 && cont.tolerance === 1e-10 && cont.min_step === 1e-6 && cont.solver.method === "dopri5",
+    `the continuation sends initial, period, tolerances and the solver (${JSON.stringify(cont)})`);
+  // The advanced JSON: merged into every body; one that does not parse is refused beside itself.
+  await setValue("advanced-json", `{"max_transient_periods": 400, "solver": {"atol": 1e-8}}`);
+  const merged = await evaluate(`window.geardyn.simulationRequest()`);
+  check(merged.max_transient_periods === 400 && merged.solver.atol === 1e-8 && merged.solver.method === "dopri5", `the advanced JSON is deep-merged (${JSON.stringify(merged.solver)}, ${merged.max_transient_periods})`);
+  await runAndWait("run-simulation", "a simulation with advanced JSON", 30000);
+  await setValue("advanced-json", `{"max_transient_periods": `);
+  await evaluate(`(document.getElementById('status').dataset.state = 'idle', true)`);
+  await click("run-sweep");
+  await waitFor(`document.getElementById('status').dataset.state === 'error'`, 10000, "the advanced JSON error");
+  check(!!(await evaluate(`document.querySelector('.field-error[data-error-for="advanced"]')`)) && (await evaluate(`!document.getElementById('run-sweep').disabled`)), "advanced JSON that does not parse is refused beside its field");
+  await setValue("advanced-json", "");
+  await fitsViewport("the advanced controls");
   ws.close();
 }
 
