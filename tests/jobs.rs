@@ -958,6 +958,21 @@ async fn killed_and_restarted(
     spec: &Value,
     kill_at: u64,
 ) -> (String, u64, Service) {
+    killed_and_restarted_with(dir, kind, spec, kill_at, |store, id| {
+        store.line_count(id).unwrap()
+    })
+    .await
+}
+
+/// `killed_and_restarted`, reading what it needs from the store between the kill and the
+/// restart with `inspect(store, id)`.
+async fn killed_and_restarted_with<T>(
+    dir: &Path,
+    kind: &str,
+    spec: &Value,
+    kill_at: u64,
+    inspect: impl FnOnce(&Store, &str) -> T,
+) -> (String, T, Service) {
     let client = reqwest::Client::new();
     let id = {
         let mut svc = spawn_service(dir).await;
@@ -978,7 +993,7 @@ async fn killed_and_restarted(
     };
     let stored = {
         let store = Store::open(StoreConfig::new(dir)).unwrap();
-        store.line_count(&id).unwrap()
+        inspect(&store, &id)
     };
     let svc = spawn_service(dir).await;
     let j = wait_for(&client, &svc.base, &id, is_finished).await;
@@ -1162,4 +1177,88 @@ fn without_elapsed_text(text: &str) -> String {
     out.push_str(rest);
     assert!(out.len() < text.len() || !text.contains(key));
     out
+}
+
+/// The default continuation (the paper preset's tree from Ω = 0.7, branch switching up to
+/// period 16, about 1900 points): long enough to be killed midway.
+fn crash_continuation() -> Value {
+    json!({"max_points": 1500})
+}
+
+#[tokio::test]
+async fn a_continuation_resumes_at_its_last_stored_step() {
+    let tmp = tempfile::tempdir().unwrap();
+    let spec = crash_continuation();
+    // At the kill: the stored lines, and the work counters in the last stored checkpoint
+    // (the stepper's state after its last stored step, from which the job resumes).
+    let (id, (stored, at_checkpoint), svc) =
+        killed_and_restarted_with(tmp.path(), "continuation", &spec, 100, |store, id| {
+            let rows = store.lines_with_checkpoints(id, 0, usize::MAX).unwrap();
+            let stats = rows
+                .iter()
+                .rev()
+                .find_map(|(_, c)| {
+                    let c: Value = serde_json::from_slice(c.as_deref()?).unwrap();
+                    let stats = &c["continuation"]["stats"];
+                    Some((stats["evaluations"].as_u64()?, stats["periods"].as_u64()?))
+                })
+                .expect("a stored step with its snapshot");
+            (rows.len(), stats)
+        })
+        .await;
+    let client = reqwest::Client::new();
+    let got = client
+        .get(format!("{}/v1/jobs/{id}/result", svc.base))
+        .send()
+        .await
+        .unwrap()
+        .text()
+        .await
+        .unwrap();
+    let want = reference_body("/v1/continuations", &spec, "application/x-ndjson").await;
+    let (g, w) = (lines(&got), lines(&want));
+    assert!(
+        (100..w.len() - 1).contains(&stored),
+        "stored {stored} of {} lines",
+        w.len()
+    );
+    // Byte for byte the uninterrupted continuation, the done line (counts and work
+    // counters of the whole run) apart from its wall time.
+    assert_eq!(g.len(), w.len());
+    assert_eq!(g[..g.len() - 1], w[..w.len() - 1]);
+    assert_same_lines(&g[g.len() - 1], &w[w.len() - 1], "done");
+    let done: Value = serde_json::from_str(&g[g.len() - 1]).unwrap();
+    let total = (
+        done["stats"]["evaluations"].as_u64().unwrap(),
+        done["stats"]["periods"].as_u64().unwrap(),
+    );
+    // The restarted service ran only the steps after the checkpoint (no start
+    // simulation, no step before): the whole run's counters less the checkpoint's.
+    let h = get_json(&client, &format!("{}/healthz", svc.base)).await;
+    assert!(
+        at_checkpoint.0 > 0 && at_checkpoint.0 < total.0,
+        "{at_checkpoint:?}"
+    );
+    assert_eq!(
+        (
+            h["work"]["trajectories"].as_u64().unwrap(),
+            h["work"]["periods"].as_u64().unwrap()
+        ),
+        (total.0 - at_checkpoint.0, total.1 - at_checkpoint.1),
+        "{h}"
+    );
+    // The figure drawn from the stored lines read back and the new ones: the same bytes.
+    let svg = client
+        .get(format!("{}/v1/jobs/{id}/result", svc.base))
+        .header("accept", "image/svg+xml")
+        .send()
+        .await
+        .unwrap()
+        .text()
+        .await
+        .unwrap();
+    assert_eq!(
+        svg,
+        reference_body("/v1/continuations", &spec, "image/svg+xml").await
+    );
 }

@@ -736,7 +736,7 @@ fn invalid(field: &str, message: &str) -> crate::model::Problems {
 /// (the NDJSON line itself is the synchronous endpoint's, so these live beside it): the
 /// task's solver work counters, which the final summary sums, and with continuation the
 /// initial state of the next point. Floats as their bits, so that the state is exact.
-#[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, Default, Serialize, Deserialize)]
 struct Checkpoint {
     /// `SolverStats` in field order.
     stats: [u64; 6],
@@ -747,6 +747,9 @@ struct Checkpoint {
     /// decimal form is not always the same bits.
     #[serde(default, skip_serializing_if = "Vec::is_empty")]
     floats: Vec<Option<u64>>,
+    /// A continuation step's: the stepper as the step left it (its floats as bits).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    continuation: Option<Box<crate::continuation::Snapshot>>,
 }
 
 impl Checkpoint {
@@ -762,7 +765,16 @@ impl Checkpoint {
             ],
             next_state: next_state.map(|y| y.map(f64::to_bits)),
             floats: Vec::new(),
+            continuation: None,
         }
+    }
+
+    /// A continuation step's checkpoint: the stepper after the step, and its counters.
+    fn of_continuation_step(stepper: &crate::continuation::Continuation) -> Checkpoint {
+        let snapshot = stepper.snapshot();
+        let mut c = Checkpoint::new(snapshot.stats.solver, None);
+        c.continuation = Some(Box::new(snapshot));
+        c
     }
 
     /// A parameter-map row's checkpoint: its counters, then its floats (`y_value`, and per
@@ -1039,24 +1051,40 @@ fn compute(
             Ok(Renderings(vec![(Format::Json.media_type(), document)]))
         }
         Spec::Continuation(s) => {
-            // A continuation steps from its last orbit: it computes from its start (the
-            // same lines again) and stores the lines after those stored.
-            let mut lines = Vec::new();
-            let (mut n, mut points) = (0u64, 0u64);
-            let summary =
-                jobs::continuation(s, ctx.limits, ctx.pool, ctx.cancel, ctx.counters, |l| {
-                    if matches!(
-                        l,
-                        crate::continuation::Line::Point(_)
-                            | crate::continuation::Line::CurvePoint(_)
-                    ) {
+            // A continuation resumes after its last stored step, from the stepper's snapshot
+            // stored with the step's last line; the lines stored before are read back for
+            // the figure.
+            let resume = continuation_resume(store, id, stored);
+            let (mut lines, snapshot) = match resume {
+                Some((lines, snapshot)) => (lines, Some(*snapshot)),
+                None => (Vec::new(), None),
+            };
+            let is_point = |l: &crate::continuation::Line| {
+                matches!(
+                    l,
+                    crate::continuation::Line::Point(_) | crate::continuation::Line::CurvePoint(_)
+                )
+            };
+            let mut n = lines.len() as u64;
+            let mut points = lines.iter().filter(|l| is_point(l)).count() as u64;
+            let summary = jobs::continuation_from(
+                s,
+                ctx.limits,
+                snapshot,
+                ctx.pool,
+                ctx.cancel,
+                ctx.counters,
+                |l, stepper| {
+                    if is_point(&l) {
                         points += 1;
                     }
-                    emit(n, continuation_line(&l), None, points);
+                    let checkpoint = stepper.map(Checkpoint::of_continuation_step);
+                    emit(n, continuation_line(&l), checkpoint, points);
                     n += 1;
                     lines.push(l);
                     ControlFlow::Continue(())
-                })?;
+                },
+            )?;
             emit(n, stored_line("done", &summary), None, total);
             let svg = super::continuations::figure(s, &lines);
             Ok(Renderings(vec![(
@@ -1100,6 +1128,60 @@ fn compute(
                 (Format::Svg.media_type(), Bytes::from(svg)),
             ]))
         }
+    }
+}
+
+/// Where a continuation job resumes: the stored lines up to the last one that carries the
+/// stepper's snapshot, read back, and that snapshot; `None` (compute from the start) when
+/// no line has one or a line does not read back.
+fn continuation_resume(
+    store: &Store,
+    id: &str,
+    stored: u64,
+) -> Option<(
+    Vec<crate::continuation::Line>,
+    Box<crate::continuation::Snapshot>,
+)> {
+    if stored == 0 {
+        return None;
+    }
+    let rows = match store.lines_with_checkpoints(id, 0, stored as usize) {
+        Ok(rows) => rows,
+        Err(e) => {
+            tracing::warn!(
+                job = id,
+                "cannot read the stored steps, recomputing them: {e}"
+            );
+            return None;
+        }
+    };
+    let (last, snapshot) = rows.iter().enumerate().rev().find_map(|(k, (_, c))| {
+        let c = serde_json::from_slice::<Checkpoint>(c.as_deref()?).ok()?;
+        Some((k, c.continuation?))
+    })?;
+    let lines = rows[..=last]
+        .iter()
+        .map(|(line, _)| stored_continuation_line(line))
+        .collect::<Option<Vec<_>>>()?;
+    Some((lines, snapshot))
+}
+
+/// A stored continuation line read back (the floats parse back to their bits: serde_json's
+/// float_roundtrip).
+fn stored_continuation_line(line: &[u8]) -> Option<crate::continuation::Line> {
+    use crate::continuation::Line;
+    #[derive(Deserialize)]
+    struct Tag {
+        #[serde(rename = "type")]
+        kind: String,
+    }
+    let tag: Tag = serde_json::from_slice(line).ok()?;
+    match tag.kind.as_str() {
+        "point" => serde_json::from_slice(line).ok().map(Line::Point),
+        "bifurcation" => serde_json::from_slice(line).ok().map(Line::Bifurcation),
+        "branch-end" => serde_json::from_slice(line).ok().map(Line::BranchEnd),
+        "curve-point" => serde_json::from_slice(line).ok().map(Line::CurvePoint),
+        _ => None,
     }
 }
 

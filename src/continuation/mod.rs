@@ -28,8 +28,11 @@
 
 mod linalg;
 mod orbit;
+mod snapshot;
 
 pub use orbit::{evaluate, EvalError, OrbitEval};
+use snapshot::bits;
+pub use snapshot::Snapshot;
 
 use std::collections::{BTreeMap, VecDeque};
 
@@ -107,7 +110,7 @@ pub fn parameter_name(p: SweepParameter) -> String {
 }
 
 /// One point of a branch (a `point` line).
-#[derive(Debug, Clone, PartialEq, Serialize, ToSchema)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, ToSchema)]
 pub struct BranchPoint {
     pub branch: u32,
     /// Position on the branch, from 0.
@@ -129,7 +132,7 @@ pub struct BranchPoint {
 }
 
 /// A located bifurcation (a `bifurcation` line).
-#[derive(Debug, Clone, PartialEq, Serialize, ToSchema)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, ToSchema)]
 pub struct Bifurcation {
     /// The branch it was found on (for a curve: the curve's id).
     pub branch: u32,
@@ -161,7 +164,7 @@ pub struct Bifurcation {
 }
 
 /// Why a branch or a curve ended.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, ToSchema)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, ToSchema)]
 #[serde(rename_all = "kebab-case")]
 pub enum EndReason {
     /// A parameter left its range.
@@ -191,7 +194,7 @@ pub enum EndReason {
 }
 
 /// The end of a branch (a `branch-end` line).
-#[derive(Debug, Clone, PartialEq, Serialize, ToSchema)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, ToSchema)]
 pub struct BranchEnd {
     pub branch: u32,
     /// For a curve's end: the curve's id (`branch` is then its branch of origin).
@@ -204,7 +207,7 @@ pub struct BranchEnd {
 }
 
 /// One point of a two-parameter curve (a `curve-point` line).
-#[derive(Debug, Clone, PartialEq, Serialize, ToSchema)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, ToSchema)]
 pub struct CurvePoint {
     pub curve: u32,
     pub index: u64,
@@ -240,7 +243,7 @@ impl Line {
 }
 
 /// Work done so far.
-#[derive(Debug, Clone, Copy, Default, PartialEq, Serialize, ToSchema)]
+#[derive(Debug, Clone, Copy, Default, PartialEq, Serialize, Deserialize, ToSchema)]
 pub struct ContinuationStats {
     /// Runs of `P^p` (each one trajectory of p periods with its variational equation).
     pub evaluations: u64,
@@ -261,7 +264,7 @@ pub enum StartError {
 }
 
 /// A test function whose zero marks a bifurcation.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
 enum Test {
     PeriodDoubling,
     Fold,
@@ -318,7 +321,7 @@ fn grazing_words(k: usize) -> &'static str {
 
 /// What the corrector solves: the fixed points of `P^p` in one parameter, or a
 /// bifurcation curve in two.
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 enum System {
     Branch { period: u64 },
     Curve { period: u64, condition: Test },
@@ -333,9 +336,11 @@ impl System {
 }
 
 /// `F(u)`, its Jacobian (`dim − 1` rows) and the orbit at `u`.
-#[derive(Debug, Clone)]
+#[derive(Debug, Clone, Serialize, Deserialize)]
 struct Eval {
+    #[serde(with = "bits")]
     f: Vec<f64>,
+    #[serde(with = "bits")]
     j: Vec<Vec<f64>>,
     orbit: OrbitEval,
 }
@@ -348,64 +353,80 @@ enum CorrectError {
 }
 
 /// A point on a branch or curve with its tangent.
-#[derive(Debug, Clone)]
+#[derive(Debug, Clone, Serialize, Deserialize)]
 struct Node {
+    #[serde(with = "bits")]
     u: Vec<f64>,
+    #[serde(with = "bits")]
     t: Vec<f64>,
     eval: Eval,
 }
 
 /// A sign change waiting to be located: between `from` and the point `h` further along
 /// `from.t`.
-#[derive(Debug, Clone)]
+#[derive(Debug, Clone, Serialize, Deserialize)]
 struct Pending {
     test: Test,
     from: Node,
+    #[serde(with = "bits")]
     h: f64,
+    #[serde(with = "bits")]
     f_from: f64,
+    #[serde(with = "bits")]
     f_to: f64,
     impact_from: ImpactState,
     impact_to: ImpactState,
 }
 
 /// A branch or a curve being followed.
-#[derive(Debug, Clone)]
+#[derive(Debug, Clone, Serialize, Deserialize)]
 struct Track {
     /// Branch id; for a curve its branch of origin.
     branch: u32,
     curve: Option<u32>,
     system: System,
     node: Node,
+    #[serde(with = "bits")]
     h: f64,
     index: u64,
     /// A branch born at a period doubling of a period-q branch: `y − P^q(y)` at the last
     /// point, whose flip marks the reconnection with the period-q orbit.
+    #[serde(with = "bits")]
     partner: Option<(u64, [f64; 2])>,
     pending: VecDeque<Pending>,
     /// The line of the last point, held back while the bifurcations before it are located.
+    /// (A snapshot keeps only whether there is one: it is the track's point line.)
+    #[serde(skip)]
     held: Option<Line>,
     /// The first point's orbit (every Poincaré point with the parameters) and the largest
     /// distance reached from it: coming back to any of its points closes the loop.
+    #[serde(with = "bits")]
     origin: Vec<Vec<f64>>,
+    #[serde(with = "bits")]
     farthest: f64,
 }
 
 /// A period-2p branch to start from a located period doubling.
-#[derive(Debug, Clone)]
+#[derive(Debug, Clone, Serialize, Deserialize)]
 struct Queued {
     branch: u32,
     period: u64,
     /// The period-doubling point `(x, v, λ)` and the critical eigenvector.
+    #[serde(with = "bits")]
     at: Vec<f64>,
+    #[serde(with = "bits")]
     eigenvector: [f64; 2],
+    #[serde(with = "bits")]
     cycle: Vec<[f64; 2]>,
 }
 
 /// A reconnection seen: the period-q orbit's points where a 2q branch came back.
-#[derive(Debug, Clone)]
+#[derive(Debug, Clone, Serialize, Deserialize)]
 struct Merge {
     period: u64,
+    #[serde(with = "bits")]
     value: f64,
+    #[serde(with = "bits")]
     cycle: Vec<[f64; 2]>,
 }
 
@@ -498,6 +519,65 @@ impl Continuation {
             bifurcations: self.bifurcations,
             stats: self.stats,
         }
+    }
+
+    /// The state after the last step, for [`resume`](Self::resume).
+    pub fn snapshot(&self) -> Snapshot {
+        Snapshot {
+            initial: self.settings.initial,
+            period: self.settings.period,
+            stats: self.stats,
+            started: self.started,
+            track: self.track.clone(),
+            queue: self.queue.clone(),
+            merges: self.merges.clone(),
+            curve_queue: self.curve_queue.clone(),
+            track_held: self.track.as_ref().is_some_and(|t| t.held.is_some()),
+            curve_started: self.curve_started,
+            curve_condition: self.curve_condition,
+            next_branch: self.next_branch,
+            next_curve: self.next_curve,
+            points: self.points,
+            bifurcations: self.bifurcations,
+            finished: self.finished,
+        }
+    }
+
+    /// The stepper as it was at `snapshot`, taken with the same settings (apart from the
+    /// initial state and period, which the snapshot carries): its next step computes what
+    /// the uninterrupted stepper's next step did.
+    pub fn resume(mut settings: Settings, snapshot: Snapshot) -> Continuation {
+        settings.initial = snapshot.initial;
+        settings.period = snapshot.period;
+        let mut c = Continuation::new(settings);
+        c.stats = snapshot.stats;
+        c.started = snapshot.started;
+        c.track = snapshot.track;
+        c.queue = snapshot.queue;
+        c.merges = snapshot.merges;
+        c.curve_queue = snapshot.curve_queue;
+        c.curve_started = snapshot.curve_started;
+        c.curve_condition = snapshot.curve_condition;
+        c.next_branch = snapshot.next_branch;
+        c.next_curve = snapshot.next_curve;
+        c.points = snapshot.points;
+        c.bifurcations = snapshot.bifurcations;
+        c.finished = snapshot.finished;
+        if snapshot.track_held {
+            // The held line is the track's last point line (nothing moves the track's node
+            // while its bifurcations are located).
+            if let Some(mut t) = c.track.take() {
+                t.held = Some(c.point_line(&t));
+                c.track = Some(t);
+            }
+        }
+        c
+    }
+
+    /// The initial state and period of the first branch (found by the start simulation,
+    /// or given).
+    pub fn start_orbit(&self) -> ([f64; 2], u32) {
+        (self.settings.initial, self.settings.period)
     }
 
     /// One unit of work: the first point, one predictor–corrector step, one bifurcation

@@ -4,20 +4,30 @@
 
 use std::ops::ControlFlow;
 
+use serde::{Deserialize, Serialize};
+
+use super::bits;
+
 use crate::model::GearEquation;
 use crate::solve::{integrate, Observer, RunLimits, SolverSettings, SolverStats, StopReason};
 
 /// `P^p` at a state, with what the continuation needs to know about the piece of orbit.
-#[derive(Debug, Clone, PartialEq)]
+/// (Serialized, as in a continuation's snapshot, with its floats as their bits.)
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct OrbitEval {
     /// `P^p(start)`.
+    #[serde(with = "bits")]
     pub end: [f64; 2],
     /// The Jacobian of `P^p` at `start` (the monodromy matrix when `start` is on the orbit).
+    #[serde(with = "bits")]
     pub matrix: [[f64; 2]; 2],
     /// The states at τ = 0, T, …, (p − 1)T.
+    #[serde(with = "bits")]
     pub points: Vec<[f64; 2]>,
     /// Exact extremes of x over the p periods.
+    #[serde(with = "bits")]
     pub x_min: f64,
+    #[serde(with = "bits")]
     pub x_max: f64,
     pub stats: SolverStats,
 }

@@ -14,7 +14,7 @@ use super::{run_task, Cancel, JobError, Limits, SweepParameter, WorkCounters};
 use crate::analysis::Motion;
 use crate::continuation::{
     parameter_name, parameter_value, Continuation, ContinuationStats, CurveKind, CurveSettings,
-    Line, Settings, StartError,
+    Line, Settings, Snapshot, StartError,
 };
 use crate::model::{GearPair, Problems};
 use crate::solve::{SolverMethod, SolverSettings};
@@ -341,72 +341,35 @@ pub fn continuation(
     counters: &WorkCounters,
     mut emit: impl FnMut(Line) -> ControlFlow<()> + Send,
 ) -> Result<ContinuationSummary, JobError> {
+    continuation_from(spec, limits, None, pool, cancel, counters, |l, _| emit(l))
+}
+
+/// [`continuation`], resumable: from `resume` (a [`Continuation::snapshot`] taken after a
+/// step of the same spec) the start simulation and the steps before are not done again,
+/// and the work counters count only the steps after it. The last line of each step is
+/// handed to `emit` with the stepper as that step left it (to take a snapshot).
+pub fn continuation_from(
+    spec: &ContinuationSpec,
+    limits: &Limits,
+    resume: Option<Snapshot>,
+    pool: &rayon::ThreadPool,
+    cancel: &Cancel,
+    counters: &WorkCounters,
+    mut emit: impl FnMut(Line, Option<&Continuation>) -> ControlFlow<()> + Send,
+) -> Result<ContinuationSummary, JobError> {
     let base = spec.prepare(limits)?;
     let started = Instant::now();
-    let (initial, period) = match (spec.initial, spec.period) {
-        (Some(y), Some(p)) => (y, p),
-        (initial, period) => {
-            let from = initial.unwrap_or([0.0, 0.0]);
-            let model = spec.parameter.apply(&base, spec.start).expect("validated");
-            let rs = spec.start_settings();
-            let t = run_task(pool, cancel, || {
-                run_trajectory(
-                    &model.equation(),
-                    &rs,
-                    from,
-                    TrajectoryOptions::default(),
-                    cancel,
-                )
-            })?;
-            counters.add(1, rs.periods());
-            let detected = match t.motion {
-                Motion::Periodic { period } => Some(period),
-                _ => None,
-            };
-            let Some(p) = period.or(detected) else {
-                let mut problems = Problems::default();
-                problems.push(
-                    "initial",
-                    format!(
-                        "the motion at {} = {} from [{}, {}] is {:?}, not periodic with a period ≤ \
-                         max_period ({}): give the initial state and period of an orbit",
-                        parameter_name(spec.parameter),
-                        spec.start,
-                        from[0],
-                        from[1],
-                        t.motion,
-                        spec.max_period
-                    ),
-                );
-                return Err(JobError::Invalid(problems));
-            };
-            (t.final_state, p)
+    let mut stepper = match resume {
+        Some(snapshot) => Continuation::resume(stepper_settings(spec, base, limits), snapshot),
+        None => {
+            let (initial, period) = start_orbit(spec, &base, pool, cancel, counters)?;
+            let mut settings = stepper_settings(spec, base, limits);
+            settings.initial = initial;
+            settings.period = period;
+            Continuation::new(settings)
         }
     };
-    let settings = Settings {
-        base,
-        parameter: spec.parameter,
-        start: spec.start,
-        stop: spec.stop,
-        initial,
-        period,
-        step: spec.step,
-        min_step: spec.min_step,
-        max_step: spec.max_step,
-        max_points: spec.max_points,
-        tolerance: spec.tolerance,
-        solver: spec.solver,
-        branch_switching: spec.branch_switching,
-        max_period: spec.max_period,
-        curve: spec.curve.map(|c| CurveSettings {
-            kind: c.kind,
-            parameter: c.parameter,
-            range: [c.start, c.stop],
-        }),
-        max_work_periods: limits.max_work,
-    };
-    let mut stepper = Continuation::new(settings);
-    let mut counted = ContinuationStats::default();
+    let mut counted = stepper.stats();
     while !stepper.is_finished() {
         let lines = run_task(pool, cancel, || {
             let poll = || cancel.is_cancelled();
@@ -423,8 +386,9 @@ pub fn continuation(
         if cancel.is_cancelled() {
             return Err(cancel.error());
         }
-        for line in lines {
-            if emit(line).is_break() {
+        let last = lines.len().saturating_sub(1);
+        for (k, line) in lines.into_iter().enumerate() {
+            if emit(line, (k == last).then_some(&stepper)).is_break() {
                 cancel.cancel();
                 return Err(JobError::Cancelled);
             }
@@ -439,4 +403,214 @@ pub fn continuation(
         stats: totals.stats,
         elapsed_ms: started.elapsed().as_secs_f64() * 1e3,
     })
+}
+
+/// The first branch's orbit: given, or found by the start simulation (one pool task).
+fn start_orbit(
+    spec: &ContinuationSpec,
+    base: &GearPair,
+    pool: &rayon::ThreadPool,
+    cancel: &Cancel,
+    counters: &WorkCounters,
+) -> Result<([f64; 2], u32), JobError> {
+    if let (Some(y), Some(p)) = (spec.initial, spec.period) {
+        return Ok((y, p));
+    }
+    let from = spec.initial.unwrap_or([0.0, 0.0]);
+    let model = spec.parameter.apply(base, spec.start).expect("validated");
+    let rs = spec.start_settings();
+    let t = run_task(pool, cancel, || {
+        run_trajectory(
+            &model.equation(),
+            &rs,
+            from,
+            TrajectoryOptions::default(),
+            cancel,
+        )
+    })?;
+    counters.add(1, rs.periods());
+    let detected = match t.motion {
+        Motion::Periodic { period } => Some(period),
+        _ => None,
+    };
+    let Some(p) = spec.period.or(detected) else {
+        let mut problems = Problems::default();
+        problems.push(
+            "initial",
+            format!(
+                "the motion at {} = {} from [{}, {}] is {:?}, not periodic with a period ≤ \
+                 max_period ({}): give the initial state and period of an orbit",
+                parameter_name(spec.parameter),
+                spec.start,
+                from[0],
+                from[1],
+                t.motion,
+                spec.max_period
+            ),
+        );
+        return Err(JobError::Invalid(problems));
+    };
+    Ok((t.final_state, p))
+}
+
+/// The stepper's settings for `spec` (the initial state and period still to be set).
+fn stepper_settings(spec: &ContinuationSpec, base: GearPair, limits: &Limits) -> Settings {
+    Settings {
+        base,
+        parameter: spec.parameter,
+        start: spec.start,
+        stop: spec.stop,
+        initial: [0.0, 0.0],
+        period: 1,
+        step: spec.step,
+        min_step: spec.min_step,
+        max_step: spec.max_step,
+        max_points: spec.max_points,
+        tolerance: spec.tolerance,
+        solver: spec.solver,
+        branch_switching: spec.branch_switching,
+        max_period: spec.max_period,
+        curve: spec.curve.map(|c| CurveSettings {
+            kind: c.kind,
+            parameter: c.parameter,
+            range: [c.start, c.stop],
+        }),
+        max_work_periods: limits.max_work,
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::jobs::SweepParameter;
+
+    /// One step's lines (a step that produced none is not seen) and the stepper's snapshot
+    /// after it, as stored.
+    struct Step {
+        lines: Vec<Line>,
+        snapshot: String,
+    }
+
+    fn uninterrupted(spec: &ContinuationSpec) -> (Vec<Step>, ContinuationSummary) {
+        let pool = rayon::ThreadPoolBuilder::new()
+            .num_threads(1)
+            .build()
+            .unwrap();
+        let mut steps = Vec::new();
+        let mut lines = Vec::new();
+        let summary = continuation_from(
+            spec,
+            &Limits::default(),
+            None,
+            &pool,
+            &Cancel::new(),
+            &WorkCounters::default(),
+            |l, stepper| {
+                lines.push(l);
+                if let Some(c) = stepper {
+                    steps.push(Step {
+                        lines: std::mem::take(&mut lines),
+                        snapshot: serde_json::to_string(&c.snapshot()).unwrap(),
+                    });
+                }
+                ControlFlow::Continue(())
+            },
+        )
+        .unwrap();
+        assert!(
+            lines.is_empty(),
+            "every step's last line carries the stepper"
+        );
+        (steps, summary)
+    }
+
+    /// From every step's snapshot (through its JSON), a resumed stepper's next steps give
+    /// the lines and the snapshot the uninterrupted stepper gave, and from the last one it
+    /// ends with the same totals. Returns the snapshots, to check what they covered.
+    fn every_snapshot_resumes_exactly(spec: &ContinuationSpec) -> Vec<serde_json::Value> {
+        let limits = Limits::default();
+        let (steps, summary) = uninterrupted(spec);
+        assert!(steps.len() > 10, "{} steps", steps.len());
+        let settings = || stepper_settings(spec, spec.prepare(&limits).unwrap(), &limits);
+        for (k, step) in steps.iter().enumerate() {
+            let snapshot: Snapshot = serde_json::from_str(&step.snapshot).unwrap();
+            let mut c = Continuation::resume(settings(), snapshot);
+            let mut lines = Vec::new();
+            while lines.is_empty() && !c.is_finished() {
+                lines = c.step(&|| false).unwrap();
+            }
+            match steps.get(k + 1) {
+                Some(next) => {
+                    assert_eq!(lines, next.lines, "the step after step {k}");
+                    let again = serde_json::to_string(&c.snapshot()).unwrap();
+                    assert_eq!(again, next.snapshot, "the snapshot after step {}", k + 1);
+                }
+                None => {
+                    assert!(lines.is_empty() && c.is_finished());
+                    let t = c.totals();
+                    assert_eq!(
+                        (t.branches, t.curves, t.points, t.bifurcations, t.stats),
+                        (
+                            summary.branches,
+                            summary.curves,
+                            summary.points,
+                            summary.bifurcations,
+                            summary.stats
+                        )
+                    );
+                }
+            }
+        }
+        steps
+            .iter()
+            .map(|s| serde_json::from_str(&s.snapshot).unwrap())
+            .collect()
+    }
+
+    fn has(snapshots: &[serde_json::Value], what: impl Fn(&serde_json::Value) -> bool) -> bool {
+        snapshots.iter().any(what)
+    }
+
+    fn non_empty(v: &serde_json::Value, field: &str) -> bool {
+        v[field].as_array().is_some_and(|a| !a.is_empty())
+    }
+
+    #[test]
+    fn a_branch_switching_tree_resumes_exactly_from_every_step() {
+        // The paper preset's period-1 orbit from Ω = 0.7: period doublings (branch switching
+        // up to period 4, reconnections), folds and grazings.
+        let spec = ContinuationSpec {
+            max_period: 4,
+            max_points: 300,
+            ..ContinuationSpec::default()
+        };
+        let snapshots = every_snapshot_resumes_exactly(&spec);
+        // The snapshots covered the held line, queued branches and reconnections.
+        assert!(has(&snapshots, |s| s["track_held"] == true));
+        assert!(has(&snapshots, |s| non_empty(s, "queue")));
+        assert!(has(&snapshots, |s| non_empty(s, "merges")));
+        assert!(has(&snapshots, |s| non_empty(&s["track"], "pending")));
+    }
+
+    #[test]
+    fn a_two_parameter_curve_resumes_exactly_from_every_step() {
+        let spec = ContinuationSpec {
+            start: 1.75,
+            stop: 1.70,
+            max_period: 1,
+            step: 0.001,
+            max_step: 0.001,
+            max_points: 120,
+            curve: Some(CurveSpec {
+                kind: CurveKind::PeriodDoubling,
+                parameter: SweepParameter::Zeta,
+                start: 0.015,
+                stop: 0.03,
+            }),
+            ..ContinuationSpec::default()
+        };
+        let snapshots = every_snapshot_resumes_exactly(&spec);
+        assert!(has(&snapshots, |s| non_empty(s, "curve_queue")));
+        assert!(has(&snapshots, |s| s["curve_condition"].is_string()));
+    }
 }

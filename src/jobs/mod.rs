@@ -16,7 +16,9 @@ pub use attractors::{
     attractor_sweep, attractors, AttractorMethod, AttractorOptions, AttractorSpec,
     AttractorSweepPoint, AttractorSweepSummary, AttractorsResult, FoundAttractor,
 };
-pub use continuation::{continuation, ContinuationSpec, ContinuationSummary, CurveSpec};
+pub use continuation::{
+    continuation, continuation_from, ContinuationSpec, ContinuationSummary, CurveSpec,
+};
 pub use impact_map::{
     impact_map, impact_map_from, Attractor, ImpactCounts, ImpactMapMethod, ImpactMapResult,
     ImpactMapRow, ImpactMapSpec, ImpactMapStats, ImpactWindow,
