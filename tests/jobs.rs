@@ -1262,3 +1262,66 @@ async fn a_continuation_resumes_at_its_last_stored_step() {
         reference_body("/v1/continuations", &spec, "image/svg+xml").await
     );
 }
+
+#[tokio::test]
+async fn a_sweep_with_attractors_resumes_at_its_first_value_not_stored() {
+    let tmp = tempfile::tempdir().unwrap();
+    let spec = json!({"start": 0.8, "stop": 1.6, "points": 30, "transient_periods": 400,
+                      "record_periods": 32, "max_period": 8,
+                      "attractors": {"grid": [4, 3], "x_range": [-1.0, 1.0],
+                                     "v_range": [-1.0, 0.5]}});
+    // At the kill: the stored values, and the trajectories their checkpoints counted.
+    let (id, (stored, trajectories_stored), svc) =
+        killed_and_restarted_with(tmp.path(), "sweep", &spec, 3, |store, id| {
+            let rows = store.lines_with_checkpoints(id, 0, usize::MAX).unwrap();
+            let t: u64 = rows
+                .iter()
+                .map(|(_, c)| {
+                    let c: Value = serde_json::from_slice(c.as_deref().unwrap()).unwrap();
+                    c["trajectories"].as_u64().unwrap()
+                })
+                .sum();
+            (rows.len() as u64, t)
+        })
+        .await;
+    assert!((3..30).contains(&stored), "stored {stored} of 30 values");
+    let client = reqwest::Client::new();
+    let got = client
+        .get(format!("{}/v1/jobs/{id}/result", svc.base))
+        .send()
+        .await
+        .unwrap()
+        .text()
+        .await
+        .unwrap();
+    let want = reference_body("/v1/sweeps", &spec, "application/x-ndjson").await;
+    let (g, w) = (lines(&got), lines(&want));
+    // Every value byte for byte (ids matched across the restart as without one), the
+    // summary (attractor count, work counters of all 30 values) apart from its wall time.
+    assert_eq!(g.len(), 31);
+    assert_eq!(g[..30], w[..30]);
+    assert_same_lines(&g[30], &w[30], "summary");
+    let summary: Value = serde_json::from_str(&g[30]).unwrap();
+    let total = summary["stats"]["trajectories"].as_u64().unwrap();
+    // The restarted service searched only the values after the stored ones.
+    let h = get_json(&client, &format!("{}/healthz", svc.base)).await;
+    assert!(trajectories_stored > 0 && trajectories_stored < total);
+    assert_eq!(
+        h["work"]["trajectories"].as_u64(),
+        Some(total - trajectories_stored),
+        "{h}"
+    );
+    let svg = client
+        .get(format!("{}/v1/jobs/{id}/result", svc.base))
+        .header("accept", "image/svg+xml")
+        .send()
+        .await
+        .unwrap()
+        .text()
+        .await
+        .unwrap();
+    assert_eq!(
+        svg,
+        reference_body("/v1/sweeps", &spec, "image/svg+xml").await
+    );
+}

@@ -747,6 +747,9 @@ struct Checkpoint {
     /// decimal form is not always the same bits.
     #[serde(default, skip_serializing_if = "Vec::is_empty")]
     floats: Vec<Option<u64>>,
+    /// A value of a sweep with attractors: the trajectories it integrated.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    trajectories: Option<u64>,
     /// A continuation step's: the stepper as the step left it (its floats as bits).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     continuation: Option<Box<crate::continuation::Snapshot>>,
@@ -765,8 +768,57 @@ impl Checkpoint {
             ],
             next_state: next_state.map(|y| y.map(f64::to_bits)),
             floats: Vec::new(),
+            trajectories: None,
             continuation: None,
         }
+    }
+
+    /// A value of a sweep with attractors: its work, and its floats (the value, then per
+    /// attractor its Poincaré set, Lyapunov exponent, basin fraction and its error, and
+    /// final state), which the next value's matching and the figure read back.
+    fn of_attractor_sweep_point(
+        p: &jobs::AttractorSweepPoint,
+        (trajectories, stats): (u64, SolverStats),
+    ) -> Checkpoint {
+        let mut c = Checkpoint::new(stats, None);
+        c.trajectories = Some(trajectories);
+        let mut floats = vec![Some(p.value)];
+        for a in &p.attractors {
+            floats.extend(a.poincare.iter().flatten().map(|&v| Some(v)));
+            floats.extend([a.lyapunov_exponent, Some(a.basin_fraction)]);
+            floats.extend([a.basin_fraction_error]);
+            floats.extend(a.final_state.map(Some));
+        }
+        c.floats = floats.into_iter().map(|v| v.map(f64::to_bits)).collect();
+        c
+    }
+
+    /// The value read back from its stored line with its exact floats, and its work
+    /// (`None` when the checkpoint does not fit the line).
+    fn restore_attractor_sweep_point(
+        &self,
+        mut p: jobs::AttractorSweepPoint,
+    ) -> Option<(jobs::AttractorSweepPoint, u64, SolverStats)> {
+        let want = 1 + p
+            .attractors
+            .iter()
+            .map(|a| 2 * a.poincare.len() + 5)
+            .sum::<usize>();
+        if self.floats.len() != want {
+            return None;
+        }
+        let mut f = self.floats.iter().map(|b| b.map(f64::from_bits));
+        p.value = f.next()??;
+        for a in &mut p.attractors {
+            for q in &mut a.poincare {
+                *q = [f.next()??, f.next()??];
+            }
+            a.lyapunov_exponent = f.next()?;
+            a.basin_fraction = f.next()??;
+            a.basin_fraction_error = f.next()?;
+            a.final_state = [f.next()??, f.next()??];
+        }
+        Some((p, self.trajectories?, self.stats()))
     }
 
     /// A continuation step's checkpoint: the stepper after the step, and its counters.
@@ -907,17 +959,37 @@ fn compute(
     match spec {
         Spec::Sweep(s) if s.attractors.is_some() => {
             let options = s.attractors.clone().unwrap_or_default();
+            // Resumed at the first value not stored: the matching needs only the last
+            // value's attractors (ids, final states) and the next id (every id is born once).
+            let done: Vec<(jobs::AttractorSweepPoint, Checkpoint)> =
+                stored_tasks(store, id, stored.min(s.total_points()));
             let mut points = Vec::new();
-            let mut n = 0u64;
-            let summary = jobs::attractor_sweep(
+            let mut resume = jobs::AttractorSweepResume::default();
+            for (p, c) in done {
+                let Some((p, trajectories, stats)) = c.restore_attractor_sweep_point(p) else {
+                    break;
+                };
+                resume.trajectories += trajectories;
+                resume.stats += stats;
+                resume.next_id += p.born.len() as u32;
+                points.push(p);
+            }
+            resume.start_at = points.len() as u64;
+            resume.previous = points
+                .last()
+                .map_or_else(Vec::new, |p| p.attractors.clone());
+            let mut n = resume.start_at;
+            let summary = jobs::attractor_sweep_from(
                 s,
                 &options,
                 ctx.limits,
+                resume,
                 ctx.pool,
                 ctx.cancel,
                 ctx.counters,
-                |p| {
-                    emit(n, stored_line("attractors", &p), None, n + 1);
+                |p, work| {
+                    let checkpoint = Checkpoint::of_attractor_sweep_point(&p, work);
+                    emit(n, stored_line("attractors", &p), Some(checkpoint), n + 1);
                     n += 1;
                     points.push(p);
                     ControlFlow::Continue(())

@@ -267,7 +267,7 @@ request_spec! {
 }
 
 /// One attractor found.
-#[derive(Debug, Clone, PartialEq, Serialize, ToSchema)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, ToSchema)]
 pub struct FoundAttractor {
     /// Its id: in order of first appearance among the initial states (sweeps: kept while
     /// the attractor exists).
@@ -611,7 +611,7 @@ pub fn attractors(
 }
 
 /// One parameter value of a sweep with attractors (one NDJSON line, `"type": "attractors"`).
-#[derive(Debug, Clone, PartialEq, Serialize, ToSchema)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, ToSchema)]
 pub struct AttractorSweepPoint {
     /// Position in the stream, from 0.
     pub index: u64,
@@ -651,14 +651,52 @@ pub fn attractor_sweep(
     counters: &WorkCounters,
     mut emit: impl FnMut(AttractorSweepPoint) -> ControlFlow<()> + Send,
 ) -> Result<AttractorSweepSummary, JobError> {
+    let resume = AttractorSweepResume::default();
+    attractor_sweep_from(
+        spec,
+        opts,
+        limits,
+        resume,
+        pool,
+        cancel,
+        counters,
+        |p, _| emit(p),
+    )
+}
+
+/// Where a resumed sweep with attractors continues: the first value not computed, and what
+/// its matching needs from the values before (the last value's attractors, with their ids
+/// and final states; the next new id) with the work counters so far.
+#[derive(Debug, Clone, Default)]
+pub struct AttractorSweepResume {
+    pub start_at: u64,
+    pub previous: Vec<FoundAttractor>,
+    pub next_id: u32,
+    pub trajectories: u64,
+    pub stats: SolverStats,
+}
+
+/// [`attractor_sweep`] from `resume`; `emit` gets each value's line with that value's work
+/// (trajectories, solver counters).
+#[allow(clippy::too_many_arguments)]
+pub fn attractor_sweep_from(
+    spec: &SweepSpec,
+    opts: &AttractorOptions,
+    limits: &Limits,
+    resume: AttractorSweepResume,
+    pool: &rayon::ThreadPool,
+    cancel: &Cancel,
+    counters: &WorkCounters,
+    mut emit: impl FnMut(AttractorSweepPoint, (u64, SolverStats)) -> ControlFlow<()> + Send,
+) -> Result<AttractorSweepSummary, JobError> {
     let base = spec.prepare(limits)?;
     let started = Instant::now();
     let total = spec.total_points();
-    let mut stats = SolverStats::default();
-    let mut trajectories = 0u64;
-    let mut previous: Vec<FoundAttractor> = Vec::new();
-    let mut next_id = 0u32;
-    for index in 0..total {
+    let mut stats = resume.stats;
+    let mut trajectories = resume.trajectories;
+    let mut previous: Vec<FoundAttractor> = resume.previous;
+    let mut next_id = resume.next_id;
+    for index in resume.start_at..total {
         if cancel.is_cancelled() {
             return Err(cancel.error());
         }
@@ -711,7 +749,8 @@ pub fn attractor_sweep(
             born,
             lost,
         };
-        if emit(line).is_break() {
+        let work = (s.result.stats.trajectories, s.result.stats.solver);
+        if emit(line, work).is_break() {
             cancel.cancel();
             return Err(JobError::Cancelled);
         }

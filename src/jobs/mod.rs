@@ -13,8 +13,9 @@ pub mod simulation;
 pub mod sweep;
 
 pub use attractors::{
-    attractor_sweep, attractors, AttractorMethod, AttractorOptions, AttractorSpec,
-    AttractorSweepPoint, AttractorSweepSummary, AttractorsResult, FoundAttractor,
+    attractor_sweep, attractor_sweep_from, attractors, AttractorMethod, AttractorOptions,
+    AttractorSpec, AttractorSweepPoint, AttractorSweepResume, AttractorSweepSummary,
+    AttractorsResult, FoundAttractor,
 };
 pub use continuation::{
     continuation, continuation_from, ContinuationSpec, ContinuationSummary, CurveSpec,
