@@ -1325,3 +1325,81 @@ async fn a_sweep_with_attractors_resumes_at_its_first_value_not_stored() {
         reference_body("/v1/sweeps", &spec, "image/svg+xml").await
     );
 }
+
+// ---- single flight for jobs ----
+
+async fn submit_id(s: &Server, body: &Value, idempotency_key: Option<&str>) -> String {
+    let mut r = s.client.post(s.url("/v1/jobs")).json(body);
+    if let Some(k) = idempotency_key {
+        r = r.header("idempotency-key", k);
+    }
+    let r = r.send().await.unwrap();
+    assert_eq!(r.status(), 202);
+    r.json::<Value>().await.unwrap()["id"]
+        .as_str()
+        .unwrap()
+        .to_string()
+}
+
+#[tokio::test]
+async fn identical_jobs_submitted_together_compute_once() {
+    let tmp = tempfile::tempdir().unwrap();
+    let s = start(Some(tmp.path())).await;
+    let body = json!({"kind": "sweep", "spec": crash_sweep()});
+    // Different idempotency keys, and none: three jobs, one computation.
+    let (a, b, c) = tokio::join!(
+        submit_id(&s, &body, Some("first")),
+        submit_id(&s, &body, Some("second")),
+        submit_id(&s, &body, None)
+    );
+    assert!(a != b && b != c && a != c);
+    let want = reference_sweep(&crash_sweep()).await;
+    for id in [&a, &b, &c] {
+        let j = wait_for(&s.client, &s.base, id, is_finished).await;
+        assert_eq!(j["status"], "succeeded", "{j}");
+        assert_eq!(j["progress"], json!({"done": 40, "total": 40}));
+        let (_, _, got) = job_result(&s, id, "application/x-ndjson").await;
+        assert_same_sweep(&lines(&got), &want);
+        let (status, _, svg) = job_result(&s, id, "image/svg+xml").await;
+        assert_eq!(status, 200);
+        assert!(svg.contains("<svg"), "{id}");
+    }
+    // One trajectory a point: the 40 points were integrated once for the three jobs.
+    assert_eq!(work_done(&s).await.0, 40);
+}
+
+#[tokio::test]
+async fn cancelling_the_first_of_two_identical_jobs_leaves_the_other_its_result() {
+    let tmp = tempfile::tempdir().unwrap();
+    let s = start(Some(tmp.path())).await;
+    let body = json!({"kind": "sweep", "spec": crash_sweep()});
+    let first = submit_id(&s, &body, None).await;
+    wait_for(&s.client, &s.base, &first, |j| j["status"] == "running").await;
+    let second = submit_id(&s, &body, None).await;
+    // The second follows the first: it reports the first's progress as it is made.
+    let j = wait_for(&s.client, &s.base, &second, |j| {
+        j["progress"]["done"].as_u64() >= Some(10) || is_finished(j)
+    })
+    .await;
+    assert_eq!(j["status"], "running", "{j}");
+    let r = s
+        .client
+        .delete(s.url(&format!("/v1/jobs/{first}")))
+        .send()
+        .await
+        .unwrap();
+    assert_eq!(r.status(), 200);
+    let a = wait_for(&s.client, &s.base, &first, is_finished).await;
+    assert_eq!(a["status"], "cancelled", "{a}");
+    let b = wait_for(&s.client, &s.base, &second, is_finished).await;
+    assert_eq!(b["status"], "succeeded", "{b}");
+    let (_, _, got) = job_result(&s, &second, "application/x-ndjson").await;
+    assert_same_sweep(&lines(&got), &reference_sweep(&crash_sweep()).await);
+    // The second took the computation over after the points the first had stored (not
+    // from the start): at most the points in flight at the cancel are integrated twice.
+    let trajectories = work_done(&s).await.0;
+    assert!(
+        (40..50).contains(&trajectories),
+        "{trajectories} trajectories for 40 points"
+    );
+}

@@ -482,6 +482,9 @@ pub struct JobService {
     queue: mpsc::UnboundedSender<QueuedJob>,
     queue_rx: Mutex<Option<mpsc::UnboundedReceiver<QueuedJob>>>,
     running: Mutex<HashMap<String, jobs::Cancel>>,
+    /// Jobs computing, by cache key: an identical job that starts meanwhile follows the
+    /// first one's lines instead of computing them again (single flight for jobs).
+    computing: Mutex<HashMap<String, String>>,
     /// Synchronous requests computing a result not cached yet, by (key, media type): an
     /// identical request meanwhile waits for the first one's result instead of computing
     /// it again (single flight). The receiver wakes when the first one ends.
@@ -540,6 +543,7 @@ impl JobService {
             queue,
             queue_rx: Mutex::new(Some(rx)),
             running: Mutex::new(HashMap::new()),
+            computing: Mutex::new(HashMap::new()),
             in_flight: Arc::new(Mutex::new(HashMap::new())),
         })
     }
@@ -664,13 +668,15 @@ fn run_job(ctx: &JobContext<'_>, state: &AppState, service: &JobService, id: &st
         .unwrap_or_else(|e| e.into_inner())
         .insert(id.to_string(), ctx.cancel.clone());
     let _ = store.start_job(id);
+    // Held until the job's end is stored: identical jobs follow this one meanwhile.
+    let mut leading = None;
     let result = JobKind::parse(&record.kind)
         .ok_or_else(|| JobError::Invalid(invalid("kind", "unknown job kind")))
         .and_then(|kind| {
             Spec::parse(kind, record.spec.as_bytes(), "spec.", ctx.limits)
                 .map_err(|e| JobError::Invalid(invalid("spec", &e.problem().detail)))
         })
-        .and_then(|spec| compute(ctx, store, id, stored, &spec));
+        .and_then(|spec| compute_once(ctx, service, &record, stored, &spec, &mut leading));
     service
         .running
         .lock()
@@ -713,9 +719,157 @@ fn run_job(ctx: &JobContext<'_>, state: &AppState, service: &JobService, id: &st
                 .wait()
         }
     };
+    drop(leading);
     if let Err(e) = finished {
         tracing::error!(job = id, "the job's end could not be stored: {e}");
     }
+}
+
+/// How often a job that follows an identical one copies the lines stored meanwhile.
+const FOLLOW_INTERVAL: Duration = Duration::from_millis(50);
+
+/// The job's computation, once per request: when an identical job (same cache key) is
+/// computing, this one follows it — copies its lines and checkpoints and its progress as
+/// they are stored, and its renderings at its end — and computes nothing. Should the first
+/// stop without a result (cancelled, failed), this one resumes after the copied lines and
+/// computes the rest itself, so cancelling one of them never takes the other's result. A
+/// result already cached is taken from the cache.
+fn compute_once<'a>(
+    ctx: &JobContext<'_>,
+    service: &'a JobService,
+    record: &'a JobRecord,
+    mut stored: u64,
+    spec: &Spec,
+    leading: &mut Option<Leading<'a>>,
+) -> Result<Renderings, JobError> {
+    let (store, id, key) = (&service.store, record.id.as_str(), &record.cache_key);
+    loop {
+        let leader = {
+            let mut computing = service.computing.lock().unwrap_or_else(|e| e.into_inner());
+            match computing.get(key) {
+                Some(other) if other != id => Some(other.clone()),
+                _ => {
+                    computing.insert(key.clone(), id.to_string());
+                    None
+                }
+            }
+        };
+        let Some(leader) = leader else { break };
+        let still_computing = || {
+            let computing = service.computing.lock().unwrap_or_else(|e| e.into_inner());
+            computing.get(key) == Some(&leader)
+        };
+        match follow_identical(
+            ctx,
+            store,
+            id,
+            &leader,
+            spec.kind(),
+            &mut stored,
+            &still_computing,
+        )? {
+            Some(renderings) => return Ok(renderings),
+            // The first stopped without a result: this job takes the computation over
+            // (or follows whichever identical job took it over first).
+            None => continue,
+        }
+    }
+    *leading = Some(Leading(service, key, id));
+    if let Some(renderings) = from_cache(store, id, key, spec, stored) {
+        return Ok(renderings);
+    }
+    compute(ctx, store, id, stored, spec)
+}
+
+/// A job's hold on its cache key while it computes (see `compute_once`); released when
+/// dropped.
+struct Leading<'a>(&'a JobService, &'a str, &'a str);
+
+impl Drop for Leading<'_> {
+    fn drop(&mut self) {
+        let mut computing = self.0.computing.lock().unwrap_or_else(|e| e.into_inner());
+        if computing.get(self.1).is_some_and(|j| j == self.2) {
+            computing.remove(self.1);
+        }
+    }
+}
+
+/// Follows the identical job `leader` until it ends: its lines (with their checkpoints)
+/// from line `copied` on are appended to job `id` as they are stored, with its progress.
+/// Its renderings when it succeeded; `None` when it stopped without a result (this job's
+/// lines then hold what it had stored, for this job to resume after).
+fn follow_identical(
+    ctx: &JobContext<'_>,
+    store: &Store,
+    id: &str,
+    leader: &str,
+    kind: JobKind,
+    copied: &mut u64,
+    still_computing: &dyn Fn() -> bool,
+) -> Result<Option<Renderings>, JobError> {
+    let read = |e: StoreError| {
+        tracing::warn!(job = id, "cannot follow the identical job {leader}: {e}");
+        JobError::Cancelled
+    };
+    loop {
+        if ctx.cancel.is_cancelled() {
+            return Err(ctx.cancel.error());
+        }
+        // The status before the lines: a job's lines are committed before its end.
+        let Some(first) = store.job(leader).map_err(read)? else {
+            return Ok(None); // deleted
+        };
+        let rows = store
+            .lines_with_checkpoints(leader, *copied, usize::MAX)
+            .map_err(read)?;
+        for (line, checkpoint) in rows {
+            // A failed job's error line is its own, not the request's result.
+            if checkpoint.is_none() && line.starts_with(b"{\"type\":\"error\"") {
+                break;
+            }
+            store.append_task_with_checkpoint(id, vec![line], checkpoint, first.done);
+            *copied += 1;
+        }
+        match first.status {
+            JobStatus::Succeeded => {
+                let mut renderings = Vec::new();
+                for f in kind.formats().iter().filter(|f| **f != Format::Ndjson) {
+                    if let Some(body) = store.output(leader, f.media_type()).map_err(read)? {
+                        renderings.push((f.media_type(), body));
+                    }
+                }
+                return Ok(Some(Renderings(renderings)));
+            }
+            // Stopped without a result, or put back in the queue (its key released).
+            s if s.is_terminal() || !still_computing() => {
+                if still_computing() {
+                    // Its end is being stored: the key is released in a moment.
+                    std::thread::sleep(FOLLOW_INTERVAL);
+                }
+                return Ok(None);
+            }
+            _ => std::thread::sleep(FOLLOW_INTERVAL),
+        }
+    }
+}
+
+/// A job's result from the cache, when every representation of it is cached (an identical
+/// job ended after this one was submitted): its lines from line `stored` on are appended.
+fn from_cache(store: &Store, id: &str, key: &str, spec: &Spec, stored: u64) -> Option<Renderings> {
+    let kind = spec.kind();
+    let (lines, outputs) = cached_result(store, kind, key).ok()??;
+    let mut renderings = Vec::new();
+    for f in kind.formats().iter().filter(|f| **f != Format::Ndjson) {
+        let body = outputs
+            .iter()
+            .find(|(ct, _)| ct == f.media_type())?
+            .1
+            .clone();
+        renderings.push((f.media_type(), body));
+    }
+    let rest: Vec<Bytes> = lines.into_iter().skip(stored as usize).collect();
+    store.append_task(id, rest, spec.tasks());
+    Some(Renderings(renderings))
 }
 
 /// The validated spec of a stored job.
