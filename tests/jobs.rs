@@ -1403,3 +1403,46 @@ async fn cancelling_the_first_of_two_identical_jobs_leaves_the_other_its_result(
         "{trajectories} trajectories for 40 points"
     );
 }
+
+#[tokio::test]
+async fn a_continuation_whose_start_is_no_orbit_is_a_422_before_the_stream() {
+    let s = start(None).await;
+    // The paper preset's motion at Ω = 1.2 from [0, 0] is chaotic: the start simulation
+    // ends on no orbit of period ≤ 2.
+    let r = s
+        .client
+        .post(s.url("/v1/continuations"))
+        .json(&json!({"start": 1.2, "stop": 1.3, "max_period": 2}))
+        .send()
+        .await
+        .unwrap();
+    assert_eq!(r.status(), 422);
+    assert_eq!(
+        r.headers()["content-type"].to_str().unwrap(),
+        "application/problem+json"
+    );
+    let p: Value = r.json().await.unwrap();
+    assert_eq!(p["errors"][0]["field"], "initial", "{p}");
+    assert!(
+        p["errors"][0]["message"]
+            .as_str()
+            .unwrap()
+            .contains("not periodic"),
+        "{p}"
+    );
+    // With the period given, the request is a stream (Newton from the simulation's end;
+    // a branch that finds no orbit ends with its reason), ending with its done line.
+    let r = s
+        .client
+        .post(s.url("/v1/continuations"))
+        .json(&json!({"start": 1.2, "stop": 1.3, "max_period": 2, "period": 1, "max_points": 5}))
+        .send()
+        .await
+        .unwrap();
+    assert_eq!(r.status(), 200);
+    let body = r.text().await.unwrap();
+    assert!(
+        body.lines().last().unwrap().contains("\"type\":\"done\""),
+        "{body}"
+    );
+}

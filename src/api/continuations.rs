@@ -101,16 +101,28 @@ async fn create_continuation(
         work: spec.work(),
         memory_bytes: (ndjson::BUFFER_LINES as u64) * 4096,
     };
+    // The start orbit is found before the stream begins: a start that is not a periodic
+    // orbit is a 422 problem, not an error line in a 200 stream.
+    let start_spec = spec.clone();
     pipeline::stream(
         &state,
         "continuation",
         estimate,
         "done",
-        |_| Ok(()),
-        move |ctx, (), lines| {
-            jobs::continuation(&spec, ctx.limits, ctx.pool, ctx.cancel, ctx.counters, |l| {
-                send(lines, &l)
-            })
+        move |ctx| {
+            jobs::continuation_start(&start_spec, ctx.limits, ctx.pool, ctx.cancel, ctx.counters)
+        },
+        move |ctx, (initial, period), lines| {
+            let start = jobs::ContinuationStart::Orbit(initial, period);
+            jobs::continuation_from(
+                &spec,
+                ctx.limits,
+                start,
+                ctx.pool,
+                ctx.cancel,
+                ctx.counters,
+                |l, _| send(lines, &l),
+            )
         },
     )
     .await

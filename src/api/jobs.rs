@@ -1282,8 +1282,8 @@ fn compute(
             // the figure.
             let resume = continuation_resume(store, id, stored);
             let (mut lines, snapshot) = match resume {
-                Some((lines, snapshot)) => (lines, Some(*snapshot)),
-                None => (Vec::new(), None),
+                Some((lines, snapshot)) => (lines, jobs::ContinuationStart::Resume(snapshot)),
+                None => (Vec::new(), jobs::ContinuationStart::Find),
             };
             let is_point = |l: &crate::continuation::Line| {
                 matches!(

@@ -341,17 +341,42 @@ pub fn continuation(
     counters: &WorkCounters,
     mut emit: impl FnMut(Line) -> ControlFlow<()> + Send,
 ) -> Result<ContinuationSummary, JobError> {
-    continuation_from(spec, limits, None, pool, cancel, counters, |l, _| emit(l))
+    let start = ContinuationStart::Find;
+    continuation_from(spec, limits, start, pool, cancel, counters, |l, _| emit(l))
 }
 
-/// [`continuation`], resumable: from `resume` (a [`Continuation::snapshot`] taken after a
-/// step of the same spec) the start simulation and the steps before are not done again,
-/// and the work counters count only the steps after it. The last line of each step is
+/// Where [`continuation_from`] starts.
+#[derive(Debug, Clone)]
+pub enum ContinuationStart {
+    /// The spec's orbit, found by the start simulation unless `initial` and `period` give it.
+    Find,
+    /// An orbit found before (by [`continuation_start`]): its state and period.
+    Orbit([f64; 2], u32),
+    /// After the step a [`Continuation::snapshot`] of the same spec was taken at.
+    Resume(Box<Snapshot>),
+}
+
+/// The first branch's orbit of `spec` (the start simulation, one pool task): a start that
+/// is not a periodic orbit is an invalid request naming `initial`, found before any line.
+pub fn continuation_start(
+    spec: &ContinuationSpec,
+    limits: &Limits,
+    pool: &rayon::ThreadPool,
+    cancel: &Cancel,
+    counters: &WorkCounters,
+) -> Result<([f64; 2], u32), JobError> {
+    let base = spec.prepare(limits)?;
+    start_orbit(spec, &base, pool, cancel, counters)
+}
+
+/// [`continuation`] from `start`: from a snapshot (taken after a step of the same spec)
+/// the start simulation and the steps before are not done again, and the work counters
+/// count only the steps after it. The last line of each step is
 /// handed to `emit` with the stepper as that step left it (to take a snapshot).
 pub fn continuation_from(
     spec: &ContinuationSpec,
     limits: &Limits,
-    resume: Option<Snapshot>,
+    start: ContinuationStart,
     pool: &rayon::ThreadPool,
     cancel: &Cancel,
     counters: &WorkCounters,
@@ -359,10 +384,15 @@ pub fn continuation_from(
 ) -> Result<ContinuationSummary, JobError> {
     let base = spec.prepare(limits)?;
     let started = Instant::now();
-    let mut stepper = match resume {
-        Some(snapshot) => Continuation::resume(stepper_settings(spec, base, limits), snapshot),
-        None => {
-            let (initial, period) = start_orbit(spec, &base, pool, cancel, counters)?;
+    let mut stepper = match start {
+        ContinuationStart::Resume(snapshot) => {
+            Continuation::resume(stepper_settings(spec, base, limits), *snapshot)
+        }
+        found_or_not => {
+            let (initial, period) = match found_or_not {
+                ContinuationStart::Orbit(y, p) => (y, p),
+                _ => start_orbit(spec, &base, pool, cancel, counters)?,
+            };
             let mut settings = stepper_settings(spec, base, limits);
             settings.initial = initial;
             settings.period = period;
@@ -501,7 +531,7 @@ mod tests {
         let summary = continuation_from(
             spec,
             &Limits::default(),
-            None,
+            ContinuationStart::Find,
             &pool,
             &Cancel::new(),
             &WorkCounters::default(),

@@ -18,7 +18,8 @@ pub use attractors::{
     AttractorsResult, FoundAttractor,
 };
 pub use continuation::{
-    continuation, continuation_from, ContinuationSpec, ContinuationSummary, CurveSpec,
+    continuation, continuation_from, continuation_start, ContinuationSpec, ContinuationStart,
+    ContinuationSummary, CurveSpec,
 };
 pub use impact_map::{
     impact_map, impact_map_from, Attractor, ImpactCounts, ImpactMapMethod, ImpactMapResult,
