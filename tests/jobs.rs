@@ -958,6 +958,21 @@ async fn killed_and_restarted(
     spec: &Value,
     kill_at: u64,
 ) -> (String, u64, Service) {
+    killed_and_restarted_with(dir, kind, spec, kill_at, |store, id| {
+        store.line_count(id).unwrap()
+    })
+    .await
+}
+
+/// `killed_and_restarted`, reading what it needs from the store between the kill and the
+/// restart with `inspect(store, id)`.
+async fn killed_and_restarted_with<T>(
+    dir: &Path,
+    kind: &str,
+    spec: &Value,
+    kill_at: u64,
+    inspect: impl FnOnce(&Store, &str) -> T,
+) -> (String, T, Service) {
     let client = reqwest::Client::new();
     let id = {
         let mut svc = spawn_service(dir).await;
@@ -978,7 +993,7 @@ async fn killed_and_restarted(
     };
     let stored = {
         let store = Store::open(StoreConfig::new(dir)).unwrap();
-        store.line_count(&id).unwrap()
+        inspect(&store, &id)
     };
     let svc = spawn_service(dir).await;
     let j = wait_for(&client, &svc.base, &id, is_finished).await;
@@ -1162,4 +1177,272 @@ fn without_elapsed_text(text: &str) -> String {
     out.push_str(rest);
     assert!(out.len() < text.len() || !text.contains(key));
     out
+}
+
+/// The default continuation (the paper preset's tree from Ω = 0.7, branch switching up to
+/// period 16, about 1900 points): long enough to be killed midway.
+fn crash_continuation() -> Value {
+    json!({"max_points": 1500})
+}
+
+#[tokio::test]
+async fn a_continuation_resumes_at_its_last_stored_step() {
+    let tmp = tempfile::tempdir().unwrap();
+    let spec = crash_continuation();
+    // At the kill: the stored lines, and the work counters in the last stored checkpoint
+    // (the stepper's state after its last stored step, from which the job resumes).
+    let (id, (stored, at_checkpoint), svc) =
+        killed_and_restarted_with(tmp.path(), "continuation", &spec, 100, |store, id| {
+            let rows = store.lines_with_checkpoints(id, 0, usize::MAX).unwrap();
+            let stats = rows
+                .iter()
+                .rev()
+                .find_map(|(_, c)| {
+                    let c: Value = serde_json::from_slice(c.as_deref()?).unwrap();
+                    let stats = &c["continuation"]["stats"];
+                    Some((stats["evaluations"].as_u64()?, stats["periods"].as_u64()?))
+                })
+                .expect("a stored step with its snapshot");
+            (rows.len(), stats)
+        })
+        .await;
+    let client = reqwest::Client::new();
+    let got = client
+        .get(format!("{}/v1/jobs/{id}/result", svc.base))
+        .send()
+        .await
+        .unwrap()
+        .text()
+        .await
+        .unwrap();
+    let want = reference_body("/v1/continuations", &spec, "application/x-ndjson").await;
+    let (g, w) = (lines(&got), lines(&want));
+    assert!(
+        (100..w.len() - 1).contains(&stored),
+        "stored {stored} of {} lines",
+        w.len()
+    );
+    // Byte for byte the uninterrupted continuation, the done line (counts and work
+    // counters of the whole run) apart from its wall time.
+    assert_eq!(g.len(), w.len());
+    assert_eq!(g[..g.len() - 1], w[..w.len() - 1]);
+    assert_same_lines(&g[g.len() - 1], &w[w.len() - 1], "done");
+    let done: Value = serde_json::from_str(&g[g.len() - 1]).unwrap();
+    let total = (
+        done["stats"]["evaluations"].as_u64().unwrap(),
+        done["stats"]["periods"].as_u64().unwrap(),
+    );
+    // The restarted service ran only the steps after the checkpoint (no start
+    // simulation, no step before): the whole run's counters less the checkpoint's.
+    let h = get_json(&client, &format!("{}/healthz", svc.base)).await;
+    assert!(
+        at_checkpoint.0 > 0 && at_checkpoint.0 < total.0,
+        "{at_checkpoint:?}"
+    );
+    assert_eq!(
+        (
+            h["work"]["trajectories"].as_u64().unwrap(),
+            h["work"]["periods"].as_u64().unwrap()
+        ),
+        (total.0 - at_checkpoint.0, total.1 - at_checkpoint.1),
+        "{h}"
+    );
+    // The figure drawn from the stored lines read back and the new ones: the same bytes.
+    let svg = client
+        .get(format!("{}/v1/jobs/{id}/result", svc.base))
+        .header("accept", "image/svg+xml")
+        .send()
+        .await
+        .unwrap()
+        .text()
+        .await
+        .unwrap();
+    assert_eq!(
+        svg,
+        reference_body("/v1/continuations", &spec, "image/svg+xml").await
+    );
+}
+
+#[tokio::test]
+async fn a_sweep_with_attractors_resumes_at_its_first_value_not_stored() {
+    let tmp = tempfile::tempdir().unwrap();
+    let spec = json!({"start": 0.8, "stop": 1.6, "points": 30, "transient_periods": 400,
+                      "record_periods": 32, "max_period": 8,
+                      "attractors": {"grid": [4, 3], "x_range": [-1.0, 1.0],
+                                     "v_range": [-1.0, 0.5]}});
+    // At the kill: the stored values, and the trajectories their checkpoints counted.
+    let (id, (stored, trajectories_stored), svc) =
+        killed_and_restarted_with(tmp.path(), "sweep", &spec, 3, |store, id| {
+            let rows = store.lines_with_checkpoints(id, 0, usize::MAX).unwrap();
+            let t: u64 = rows
+                .iter()
+                .map(|(_, c)| {
+                    let c: Value = serde_json::from_slice(c.as_deref().unwrap()).unwrap();
+                    c["trajectories"].as_u64().unwrap()
+                })
+                .sum();
+            (rows.len() as u64, t)
+        })
+        .await;
+    assert!((3..30).contains(&stored), "stored {stored} of 30 values");
+    let client = reqwest::Client::new();
+    let got = client
+        .get(format!("{}/v1/jobs/{id}/result", svc.base))
+        .send()
+        .await
+        .unwrap()
+        .text()
+        .await
+        .unwrap();
+    let want = reference_body("/v1/sweeps", &spec, "application/x-ndjson").await;
+    let (g, w) = (lines(&got), lines(&want));
+    // Every value byte for byte (ids matched across the restart as without one), the
+    // summary (attractor count, work counters of all 30 values) apart from its wall time.
+    assert_eq!(g.len(), 31);
+    assert_eq!(g[..30], w[..30]);
+    assert_same_lines(&g[30], &w[30], "summary");
+    let summary: Value = serde_json::from_str(&g[30]).unwrap();
+    let total = summary["stats"]["trajectories"].as_u64().unwrap();
+    // The restarted service searched only the values after the stored ones.
+    let h = get_json(&client, &format!("{}/healthz", svc.base)).await;
+    assert!(trajectories_stored > 0 && trajectories_stored < total);
+    assert_eq!(
+        h["work"]["trajectories"].as_u64(),
+        Some(total - trajectories_stored),
+        "{h}"
+    );
+    let svg = client
+        .get(format!("{}/v1/jobs/{id}/result", svc.base))
+        .header("accept", "image/svg+xml")
+        .send()
+        .await
+        .unwrap()
+        .text()
+        .await
+        .unwrap();
+    assert_eq!(
+        svg,
+        reference_body("/v1/sweeps", &spec, "image/svg+xml").await
+    );
+}
+
+// ---- single flight for jobs ----
+
+async fn submit_id(s: &Server, body: &Value, idempotency_key: Option<&str>) -> String {
+    let mut r = s.client.post(s.url("/v1/jobs")).json(body);
+    if let Some(k) = idempotency_key {
+        r = r.header("idempotency-key", k);
+    }
+    let r = r.send().await.unwrap();
+    assert_eq!(r.status(), 202);
+    r.json::<Value>().await.unwrap()["id"]
+        .as_str()
+        .unwrap()
+        .to_string()
+}
+
+#[tokio::test]
+async fn identical_jobs_submitted_together_compute_once() {
+    let tmp = tempfile::tempdir().unwrap();
+    let s = start(Some(tmp.path())).await;
+    let body = json!({"kind": "sweep", "spec": crash_sweep()});
+    // Different idempotency keys, and none: three jobs, one computation.
+    let (a, b, c) = tokio::join!(
+        submit_id(&s, &body, Some("first")),
+        submit_id(&s, &body, Some("second")),
+        submit_id(&s, &body, None)
+    );
+    assert!(a != b && b != c && a != c);
+    let want = reference_sweep(&crash_sweep()).await;
+    for id in [&a, &b, &c] {
+        let j = wait_for(&s.client, &s.base, id, is_finished).await;
+        assert_eq!(j["status"], "succeeded", "{j}");
+        assert_eq!(j["progress"], json!({"done": 40, "total": 40}));
+        let (_, _, got) = job_result(&s, id, "application/x-ndjson").await;
+        assert_same_sweep(&lines(&got), &want);
+        let (status, _, svg) = job_result(&s, id, "image/svg+xml").await;
+        assert_eq!(status, 200);
+        assert!(svg.contains("<svg"), "{id}");
+    }
+    // One trajectory a point: the 40 points were integrated once for the three jobs.
+    assert_eq!(work_done(&s).await.0, 40);
+}
+
+#[tokio::test]
+async fn cancelling_the_first_of_two_identical_jobs_leaves_the_other_its_result() {
+    let tmp = tempfile::tempdir().unwrap();
+    let s = start(Some(tmp.path())).await;
+    let body = json!({"kind": "sweep", "spec": crash_sweep()});
+    let first = submit_id(&s, &body, None).await;
+    wait_for(&s.client, &s.base, &first, |j| j["status"] == "running").await;
+    let second = submit_id(&s, &body, None).await;
+    // The second follows the first: it reports the first's progress as it is made.
+    let j = wait_for(&s.client, &s.base, &second, |j| {
+        j["progress"]["done"].as_u64() >= Some(10) || is_finished(j)
+    })
+    .await;
+    assert_eq!(j["status"], "running", "{j}");
+    let r = s
+        .client
+        .delete(s.url(&format!("/v1/jobs/{first}")))
+        .send()
+        .await
+        .unwrap();
+    assert_eq!(r.status(), 200);
+    let a = wait_for(&s.client, &s.base, &first, is_finished).await;
+    assert_eq!(a["status"], "cancelled", "{a}");
+    let b = wait_for(&s.client, &s.base, &second, is_finished).await;
+    assert_eq!(b["status"], "succeeded", "{b}");
+    let (_, _, got) = job_result(&s, &second, "application/x-ndjson").await;
+    assert_same_sweep(&lines(&got), &reference_sweep(&crash_sweep()).await);
+    // The second took the computation over after the points the first had stored (not
+    // from the start): at most the points in flight at the cancel are integrated twice.
+    let trajectories = work_done(&s).await.0;
+    assert!(
+        (40..50).contains(&trajectories),
+        "{trajectories} trajectories for 40 points"
+    );
+}
+
+#[tokio::test]
+async fn a_continuation_whose_start_is_no_orbit_is_a_422_before_the_stream() {
+    let s = start(None).await;
+    // The paper preset's motion at Ω = 1.2 from [0, 0] is chaotic: the start simulation
+    // ends on no orbit of period ≤ 2.
+    let r = s
+        .client
+        .post(s.url("/v1/continuations"))
+        .json(&json!({"start": 1.2, "stop": 1.3, "max_period": 2}))
+        .send()
+        .await
+        .unwrap();
+    assert_eq!(r.status(), 422);
+    assert_eq!(
+        r.headers()["content-type"].to_str().unwrap(),
+        "application/problem+json"
+    );
+    let p: Value = r.json().await.unwrap();
+    assert_eq!(p["errors"][0]["field"], "initial", "{p}");
+    assert!(
+        p["errors"][0]["message"]
+            .as_str()
+            .unwrap()
+            .contains("not periodic"),
+        "{p}"
+    );
+    // With the period given, the request is a stream (Newton from the simulation's end;
+    // a branch that finds no orbit ends with its reason), ending with its done line.
+    let r = s
+        .client
+        .post(s.url("/v1/continuations"))
+        .json(&json!({"start": 1.2, "stop": 1.3, "max_period": 2, "period": 1, "max_points": 5}))
+        .send()
+        .await
+        .unwrap();
+    assert_eq!(r.status(), 200);
+    let body = r.text().await.unwrap();
+    assert!(
+        body.lines().last().unwrap().contains("\"type\":\"done\""),
+        "{body}"
+    );
 }

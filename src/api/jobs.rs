@@ -482,6 +482,9 @@ pub struct JobService {
     queue: mpsc::UnboundedSender<QueuedJob>,
     queue_rx: Mutex<Option<mpsc::UnboundedReceiver<QueuedJob>>>,
     running: Mutex<HashMap<String, jobs::Cancel>>,
+    /// Jobs computing, by cache key: an identical job that starts meanwhile follows the
+    /// first one's lines instead of computing them again (single flight for jobs).
+    computing: Mutex<HashMap<String, String>>,
     /// Synchronous requests computing a result not cached yet, by (key, media type): an
     /// identical request meanwhile waits for the first one's result instead of computing
     /// it again (single flight). The receiver wakes when the first one ends.
@@ -540,6 +543,7 @@ impl JobService {
             queue,
             queue_rx: Mutex::new(Some(rx)),
             running: Mutex::new(HashMap::new()),
+            computing: Mutex::new(HashMap::new()),
             in_flight: Arc::new(Mutex::new(HashMap::new())),
         })
     }
@@ -664,13 +668,15 @@ fn run_job(ctx: &JobContext<'_>, state: &AppState, service: &JobService, id: &st
         .unwrap_or_else(|e| e.into_inner())
         .insert(id.to_string(), ctx.cancel.clone());
     let _ = store.start_job(id);
+    // Held until the job's end is stored: identical jobs follow this one meanwhile.
+    let mut leading = None;
     let result = JobKind::parse(&record.kind)
         .ok_or_else(|| JobError::Invalid(invalid("kind", "unknown job kind")))
         .and_then(|kind| {
             Spec::parse(kind, record.spec.as_bytes(), "spec.", ctx.limits)
                 .map_err(|e| JobError::Invalid(invalid("spec", &e.problem().detail)))
         })
-        .and_then(|spec| compute(ctx, store, id, stored, &spec));
+        .and_then(|spec| compute_once(ctx, service, &record, stored, &spec, &mut leading));
     service
         .running
         .lock()
@@ -713,9 +719,157 @@ fn run_job(ctx: &JobContext<'_>, state: &AppState, service: &JobService, id: &st
                 .wait()
         }
     };
+    drop(leading);
     if let Err(e) = finished {
         tracing::error!(job = id, "the job's end could not be stored: {e}");
     }
+}
+
+/// How often a job that follows an identical one copies the lines stored meanwhile.
+const FOLLOW_INTERVAL: Duration = Duration::from_millis(50);
+
+/// The job's computation, once per request: when an identical job (same cache key) is
+/// computing, this one follows it — copies its lines and checkpoints and its progress as
+/// they are stored, and its renderings at its end — and computes nothing. Should the first
+/// stop without a result (cancelled, failed), this one resumes after the copied lines and
+/// computes the rest itself, so cancelling one of them never takes the other's result. A
+/// result already cached is taken from the cache.
+fn compute_once<'a>(
+    ctx: &JobContext<'_>,
+    service: &'a JobService,
+    record: &'a JobRecord,
+    mut stored: u64,
+    spec: &Spec,
+    leading: &mut Option<Leading<'a>>,
+) -> Result<Renderings, JobError> {
+    let (store, id, key) = (&service.store, record.id.as_str(), &record.cache_key);
+    loop {
+        let leader = {
+            let mut computing = service.computing.lock().unwrap_or_else(|e| e.into_inner());
+            match computing.get(key) {
+                Some(other) if other != id => Some(other.clone()),
+                _ => {
+                    computing.insert(key.clone(), id.to_string());
+                    None
+                }
+            }
+        };
+        let Some(leader) = leader else { break };
+        let still_computing = || {
+            let computing = service.computing.lock().unwrap_or_else(|e| e.into_inner());
+            computing.get(key) == Some(&leader)
+        };
+        match follow_identical(
+            ctx,
+            store,
+            id,
+            &leader,
+            spec.kind(),
+            &mut stored,
+            &still_computing,
+        )? {
+            Some(renderings) => return Ok(renderings),
+            // The first stopped without a result: this job takes the computation over
+            // (or follows whichever identical job took it over first).
+            None => continue,
+        }
+    }
+    *leading = Some(Leading(service, key, id));
+    if let Some(renderings) = from_cache(store, id, key, spec, stored) {
+        return Ok(renderings);
+    }
+    compute(ctx, store, id, stored, spec)
+}
+
+/// A job's hold on its cache key while it computes (see `compute_once`); released when
+/// dropped.
+struct Leading<'a>(&'a JobService, &'a str, &'a str);
+
+impl Drop for Leading<'_> {
+    fn drop(&mut self) {
+        let mut computing = self.0.computing.lock().unwrap_or_else(|e| e.into_inner());
+        if computing.get(self.1).is_some_and(|j| j == self.2) {
+            computing.remove(self.1);
+        }
+    }
+}
+
+/// Follows the identical job `leader` until it ends: its lines (with their checkpoints)
+/// from line `copied` on are appended to job `id` as they are stored, with its progress.
+/// Its renderings when it succeeded; `None` when it stopped without a result (this job's
+/// lines then hold what it had stored, for this job to resume after).
+fn follow_identical(
+    ctx: &JobContext<'_>,
+    store: &Store,
+    id: &str,
+    leader: &str,
+    kind: JobKind,
+    copied: &mut u64,
+    still_computing: &dyn Fn() -> bool,
+) -> Result<Option<Renderings>, JobError> {
+    let read = |e: StoreError| {
+        tracing::warn!(job = id, "cannot follow the identical job {leader}: {e}");
+        JobError::Cancelled
+    };
+    loop {
+        if ctx.cancel.is_cancelled() {
+            return Err(ctx.cancel.error());
+        }
+        // The status before the lines: a job's lines are committed before its end.
+        let Some(first) = store.job(leader).map_err(read)? else {
+            return Ok(None); // deleted
+        };
+        let rows = store
+            .lines_with_checkpoints(leader, *copied, usize::MAX)
+            .map_err(read)?;
+        for (line, checkpoint) in rows {
+            // A failed job's error line is its own, not the request's result.
+            if checkpoint.is_none() && line.starts_with(b"{\"type\":\"error\"") {
+                break;
+            }
+            store.append_task_with_checkpoint(id, vec![line], checkpoint, first.done);
+            *copied += 1;
+        }
+        match first.status {
+            JobStatus::Succeeded => {
+                let mut renderings = Vec::new();
+                for f in kind.formats().iter().filter(|f| **f != Format::Ndjson) {
+                    if let Some(body) = store.output(leader, f.media_type()).map_err(read)? {
+                        renderings.push((f.media_type(), body));
+                    }
+                }
+                return Ok(Some(Renderings(renderings)));
+            }
+            // Stopped without a result, or put back in the queue (its key released).
+            s if s.is_terminal() || !still_computing() => {
+                if still_computing() {
+                    // Its end is being stored: the key is released in a moment.
+                    std::thread::sleep(FOLLOW_INTERVAL);
+                }
+                return Ok(None);
+            }
+            _ => std::thread::sleep(FOLLOW_INTERVAL),
+        }
+    }
+}
+
+/// A job's result from the cache, when every representation of it is cached (an identical
+/// job ended after this one was submitted): its lines from line `stored` on are appended.
+fn from_cache(store: &Store, id: &str, key: &str, spec: &Spec, stored: u64) -> Option<Renderings> {
+    let kind = spec.kind();
+    let (lines, outputs) = cached_result(store, kind, key).ok()??;
+    let mut renderings = Vec::new();
+    for f in kind.formats().iter().filter(|f| **f != Format::Ndjson) {
+        let body = outputs
+            .iter()
+            .find(|(ct, _)| ct == f.media_type())?
+            .1
+            .clone();
+        renderings.push((f.media_type(), body));
+    }
+    let rest: Vec<Bytes> = lines.into_iter().skip(stored as usize).collect();
+    store.append_task(id, rest, spec.tasks());
+    Some(Renderings(renderings))
 }
 
 /// The validated spec of a stored job.
@@ -736,7 +890,7 @@ fn invalid(field: &str, message: &str) -> crate::model::Problems {
 /// (the NDJSON line itself is the synchronous endpoint's, so these live beside it): the
 /// task's solver work counters, which the final summary sums, and with continuation the
 /// initial state of the next point. Floats as their bits, so that the state is exact.
-#[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, Default, Serialize, Deserialize)]
 struct Checkpoint {
     /// `SolverStats` in field order.
     stats: [u64; 6],
@@ -747,6 +901,12 @@ struct Checkpoint {
     /// decimal form is not always the same bits.
     #[serde(default, skip_serializing_if = "Vec::is_empty")]
     floats: Vec<Option<u64>>,
+    /// A value of a sweep with attractors: the trajectories it integrated.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    trajectories: Option<u64>,
+    /// A continuation step's: the stepper as the step left it (its floats as bits).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    continuation: Option<Box<crate::continuation::Snapshot>>,
 }
 
 impl Checkpoint {
@@ -762,7 +922,65 @@ impl Checkpoint {
             ],
             next_state: next_state.map(|y| y.map(f64::to_bits)),
             floats: Vec::new(),
+            trajectories: None,
+            continuation: None,
         }
+    }
+
+    /// A value of a sweep with attractors: its work, and its floats (the value, then per
+    /// attractor its Poincaré set, Lyapunov exponent, basin fraction and its error, and
+    /// final state), which the next value's matching and the figure read back.
+    fn of_attractor_sweep_point(
+        p: &jobs::AttractorSweepPoint,
+        (trajectories, stats): (u64, SolverStats),
+    ) -> Checkpoint {
+        let mut c = Checkpoint::new(stats, None);
+        c.trajectories = Some(trajectories);
+        let mut floats = vec![Some(p.value)];
+        for a in &p.attractors {
+            floats.extend(a.poincare.iter().flatten().map(|&v| Some(v)));
+            floats.extend([a.lyapunov_exponent, Some(a.basin_fraction)]);
+            floats.extend([a.basin_fraction_error]);
+            floats.extend(a.final_state.map(Some));
+        }
+        c.floats = floats.into_iter().map(|v| v.map(f64::to_bits)).collect();
+        c
+    }
+
+    /// The value read back from its stored line with its exact floats, and its work
+    /// (`None` when the checkpoint does not fit the line).
+    fn restore_attractor_sweep_point(
+        &self,
+        mut p: jobs::AttractorSweepPoint,
+    ) -> Option<(jobs::AttractorSweepPoint, u64, SolverStats)> {
+        let want = 1 + p
+            .attractors
+            .iter()
+            .map(|a| 2 * a.poincare.len() + 5)
+            .sum::<usize>();
+        if self.floats.len() != want {
+            return None;
+        }
+        let mut f = self.floats.iter().map(|b| b.map(f64::from_bits));
+        p.value = f.next()??;
+        for a in &mut p.attractors {
+            for q in &mut a.poincare {
+                *q = [f.next()??, f.next()??];
+            }
+            a.lyapunov_exponent = f.next()?;
+            a.basin_fraction = f.next()??;
+            a.basin_fraction_error = f.next()?;
+            a.final_state = [f.next()??, f.next()??];
+        }
+        Some((p, self.trajectories?, self.stats()))
+    }
+
+    /// A continuation step's checkpoint: the stepper after the step, and its counters.
+    fn of_continuation_step(stepper: &crate::continuation::Continuation) -> Checkpoint {
+        let snapshot = stepper.snapshot();
+        let mut c = Checkpoint::new(snapshot.stats.solver, None);
+        c.continuation = Some(Box::new(snapshot));
+        c
     }
 
     /// A parameter-map row's checkpoint: its counters, then its floats (`y_value`, and per
@@ -895,17 +1113,37 @@ fn compute(
     match spec {
         Spec::Sweep(s) if s.attractors.is_some() => {
             let options = s.attractors.clone().unwrap_or_default();
+            // Resumed at the first value not stored: the matching needs only the last
+            // value's attractors (ids, final states) and the next id (every id is born once).
+            let done: Vec<(jobs::AttractorSweepPoint, Checkpoint)> =
+                stored_tasks(store, id, stored.min(s.total_points()));
             let mut points = Vec::new();
-            let mut n = 0u64;
-            let summary = jobs::attractor_sweep(
+            let mut resume = jobs::AttractorSweepResume::default();
+            for (p, c) in done {
+                let Some((p, trajectories, stats)) = c.restore_attractor_sweep_point(p) else {
+                    break;
+                };
+                resume.trajectories += trajectories;
+                resume.stats += stats;
+                resume.next_id += p.born.len() as u32;
+                points.push(p);
+            }
+            resume.start_at = points.len() as u64;
+            resume.previous = points
+                .last()
+                .map_or_else(Vec::new, |p| p.attractors.clone());
+            let mut n = resume.start_at;
+            let summary = jobs::attractor_sweep_from(
                 s,
                 &options,
                 ctx.limits,
+                resume,
                 ctx.pool,
                 ctx.cancel,
                 ctx.counters,
-                |p| {
-                    emit(n, stored_line("attractors", &p), None, n + 1);
+                |p, work| {
+                    let checkpoint = Checkpoint::of_attractor_sweep_point(&p, work);
+                    emit(n, stored_line("attractors", &p), Some(checkpoint), n + 1);
                     n += 1;
                     points.push(p);
                     ControlFlow::Continue(())
@@ -1039,24 +1277,40 @@ fn compute(
             Ok(Renderings(vec![(Format::Json.media_type(), document)]))
         }
         Spec::Continuation(s) => {
-            // A continuation steps from its last orbit: it computes from its start (the
-            // same lines again) and stores the lines after those stored.
-            let mut lines = Vec::new();
-            let (mut n, mut points) = (0u64, 0u64);
-            let summary =
-                jobs::continuation(s, ctx.limits, ctx.pool, ctx.cancel, ctx.counters, |l| {
-                    if matches!(
-                        l,
-                        crate::continuation::Line::Point(_)
-                            | crate::continuation::Line::CurvePoint(_)
-                    ) {
+            // A continuation resumes after its last stored step, from the stepper's snapshot
+            // stored with the step's last line; the lines stored before are read back for
+            // the figure.
+            let resume = continuation_resume(store, id, stored);
+            let (mut lines, snapshot) = match resume {
+                Some((lines, snapshot)) => (lines, jobs::ContinuationStart::Resume(snapshot)),
+                None => (Vec::new(), jobs::ContinuationStart::Find),
+            };
+            let is_point = |l: &crate::continuation::Line| {
+                matches!(
+                    l,
+                    crate::continuation::Line::Point(_) | crate::continuation::Line::CurvePoint(_)
+                )
+            };
+            let mut n = lines.len() as u64;
+            let mut points = lines.iter().filter(|l| is_point(l)).count() as u64;
+            let summary = jobs::continuation_from(
+                s,
+                ctx.limits,
+                snapshot,
+                ctx.pool,
+                ctx.cancel,
+                ctx.counters,
+                |l, stepper| {
+                    if is_point(&l) {
                         points += 1;
                     }
-                    emit(n, continuation_line(&l), None, points);
+                    let checkpoint = stepper.map(Checkpoint::of_continuation_step);
+                    emit(n, continuation_line(&l), checkpoint, points);
                     n += 1;
                     lines.push(l);
                     ControlFlow::Continue(())
-                })?;
+                },
+            )?;
             emit(n, stored_line("done", &summary), None, total);
             let svg = super::continuations::figure(s, &lines);
             Ok(Renderings(vec![(
@@ -1100,6 +1354,60 @@ fn compute(
                 (Format::Svg.media_type(), Bytes::from(svg)),
             ]))
         }
+    }
+}
+
+/// Where a continuation job resumes: the stored lines up to the last one that carries the
+/// stepper's snapshot, read back, and that snapshot; `None` (compute from the start) when
+/// no line has one or a line does not read back.
+fn continuation_resume(
+    store: &Store,
+    id: &str,
+    stored: u64,
+) -> Option<(
+    Vec<crate::continuation::Line>,
+    Box<crate::continuation::Snapshot>,
+)> {
+    if stored == 0 {
+        return None;
+    }
+    let rows = match store.lines_with_checkpoints(id, 0, stored as usize) {
+        Ok(rows) => rows,
+        Err(e) => {
+            tracing::warn!(
+                job = id,
+                "cannot read the stored steps, recomputing them: {e}"
+            );
+            return None;
+        }
+    };
+    let (last, snapshot) = rows.iter().enumerate().rev().find_map(|(k, (_, c))| {
+        let c = serde_json::from_slice::<Checkpoint>(c.as_deref()?).ok()?;
+        Some((k, c.continuation?))
+    })?;
+    let lines = rows[..=last]
+        .iter()
+        .map(|(line, _)| stored_continuation_line(line))
+        .collect::<Option<Vec<_>>>()?;
+    Some((lines, snapshot))
+}
+
+/// A stored continuation line read back (the floats parse back to their bits: serde_json's
+/// float_roundtrip).
+fn stored_continuation_line(line: &[u8]) -> Option<crate::continuation::Line> {
+    use crate::continuation::Line;
+    #[derive(Deserialize)]
+    struct Tag {
+        #[serde(rename = "type")]
+        kind: String,
+    }
+    let tag: Tag = serde_json::from_slice(line).ok()?;
+    match tag.kind.as_str() {
+        "point" => serde_json::from_slice(line).ok().map(Line::Point),
+        "bifurcation" => serde_json::from_slice(line).ok().map(Line::Bifurcation),
+        "branch-end" => serde_json::from_slice(line).ok().map(Line::BranchEnd),
+        "curve-point" => serde_json::from_slice(line).ok().map(Line::CurvePoint),
+        _ => None,
     }
 }
 

@@ -14,7 +14,7 @@ use super::{run_task, Cancel, JobError, Limits, SweepParameter, WorkCounters};
 use crate::analysis::Motion;
 use crate::continuation::{
     parameter_name, parameter_value, Continuation, ContinuationStats, CurveKind, CurveSettings,
-    Line, Settings, StartError,
+    Line, Settings, Snapshot, StartError,
 };
 use crate::model::{GearPair, Problems};
 use crate::solve::{SolverMethod, SolverSettings};
@@ -346,90 +346,95 @@ pub fn continuation(
     counters: &WorkCounters,
     mut emit: impl FnMut(Line) -> ControlFlow<()> + Send,
 ) -> Result<ContinuationSummary, JobError> {
-    // speed_rpm / torque_nm: the continuation in Ω / fm, its lines converted back.
-    if let Some((dimensionless, axes)) = super::physical::dimensionless_continuation(spec)? {
-        let first = axes.iter().copied().find(|a| a.physical == spec.parameter);
-        return run(&dimensionless, limits, pool, cancel, counters, |line| {
-            emit(super::physical::physical_line(line, first, &axes))
-        });
-    }
-    run(spec, limits, pool, cancel, counters, emit)
+    let start = ContinuationStart::Find;
+    continuation_from(spec, limits, start, pool, cancel, counters, |l, _| emit(l))
 }
 
-fn run(
+/// Where [`continuation_from`] starts.
+#[derive(Debug, Clone)]
+pub enum ContinuationStart {
+    /// The spec's orbit, found by the start simulation unless `initial` and `period` give it.
+    Find,
+    /// An orbit found before (by [`continuation_start`]): its state and period.
+    Orbit([f64; 2], u32),
+    /// After the step a [`Continuation::snapshot`] of the same spec was taken at.
+    Resume(Box<Snapshot>),
+}
+
+/// The first branch's orbit of `spec` (the start simulation, one pool task): a start that
+/// is not a periodic orbit is an invalid request naming `initial`, found before any line.
+pub fn continuation_start(
     spec: &ContinuationSpec,
     limits: &Limits,
     pool: &rayon::ThreadPool,
     cancel: &Cancel,
     counters: &WorkCounters,
-    mut emit: impl FnMut(Line) -> ControlFlow<()> + Send,
+) -> Result<([f64; 2], u32), JobError> {
+    // speed_rpm / torque_nm: the orbit of the continuation in Ω / fm (the same state).
+    if let Some((dimensionless, _)) = super::physical::dimensionless_continuation(spec)? {
+        return continuation_start(&dimensionless, limits, pool, cancel, counters);
+    }
+    let base = spec.prepare(limits)?;
+    start_orbit(spec, &base, pool, cancel, counters)
+}
+
+/// [`continuation`] from `start`: from a snapshot (taken after a step of the same spec)
+/// the start simulation and the steps before are not done again, and the work counters
+/// count only the steps after it. The last line of each step is
+/// handed to `emit` with the stepper as that step left it (to take a snapshot).
+pub fn continuation_from(
+    spec: &ContinuationSpec,
+    limits: &Limits,
+    start: ContinuationStart,
+    pool: &rayon::ThreadPool,
+    cancel: &Cancel,
+    counters: &WorkCounters,
+    mut emit: impl FnMut(Line, Option<&Continuation>) -> ControlFlow<()> + Send,
+) -> Result<ContinuationSummary, JobError> {
+    // speed_rpm / torque_nm: the continuation in Ω / fm, its lines converted back (the
+    // stepper, and so a snapshot, is the dimensionless one's).
+    if let Some((dimensionless, axes)) = super::physical::dimensionless_continuation(spec)? {
+        let first = axes.iter().copied().find(|a| a.physical == spec.parameter);
+        return run(
+            &dimensionless,
+            limits,
+            start,
+            pool,
+            cancel,
+            counters,
+            |line, stepper| emit(super::physical::physical_line(line, first, &axes), stepper),
+        );
+    }
+    run(spec, limits, start, pool, cancel, counters, emit)
+}
+
+fn run(
+    spec: &ContinuationSpec,
+    limits: &Limits,
+    start: ContinuationStart,
+    pool: &rayon::ThreadPool,
+    cancel: &Cancel,
+    counters: &WorkCounters,
+    mut emit: impl FnMut(Line, Option<&Continuation>) -> ControlFlow<()> + Send,
 ) -> Result<ContinuationSummary, JobError> {
     let base = spec.prepare(limits)?;
     let started = Instant::now();
-    let (initial, period) = match (spec.initial, spec.period) {
-        (Some(y), Some(p)) => (y, p),
-        (initial, period) => {
-            let from = initial.unwrap_or([0.0, 0.0]);
-            let model = spec.parameter.apply(&base, spec.start).expect("validated");
-            let rs = spec.start_settings();
-            let t = run_task(pool, cancel, || {
-                run_trajectory(
-                    &model.equation(),
-                    &rs,
-                    from,
-                    TrajectoryOptions::default(),
-                    cancel,
-                )
-            })?;
-            counters.add(1, rs.periods());
-            let detected = match t.motion {
-                Motion::Periodic { period } => Some(period),
-                _ => None,
+    let mut stepper = match start {
+        ContinuationStart::Resume(snapshot) => {
+            Continuation::resume(stepper_settings(spec, base, limits), *snapshot)
+        }
+        found_or_not => {
+            let (initial, period) = match found_or_not {
+                ContinuationStart::Orbit(y, p) => (y, p),
+                _ => start_orbit(spec, &base, pool, cancel, counters)?,
             };
-            let Some(p) = period.or(detected) else {
-                let mut problems = Problems::default();
-                problems.push(
-                    "initial",
-                    format!(
-                        "the motion at {} = {} from [{}, {}] is {:?}, not periodic with a period ≤ \
-                         max_period ({}): give the initial state and period of an orbit",
-                        parameter_name(spec.parameter),
-                        spec.start,
-                        from[0],
-                        from[1],
-                        t.motion,
-                        spec.max_period
-                    ),
-                );
-                return Err(JobError::Invalid(problems));
-            };
-            (t.final_state, p)
+            let mut settings = stepper_settings(spec, base, limits);
+            settings.initial = initial;
+            settings.period = period;
+            Continuation::new(settings)
         }
     };
-    let settings = Settings {
-        base,
-        parameter: spec.parameter,
-        start: spec.start,
-        stop: spec.stop,
-        initial,
-        period,
-        step: spec.step,
-        min_step: spec.min_step,
-        max_step: spec.max_step,
-        max_points: spec.max_points,
-        tolerance: spec.tolerance,
-        solver: spec.solver,
-        branch_switching: spec.branch_switching,
-        max_period: spec.max_period,
-        curve: spec.curve.map(|c| CurveSettings {
-            kind: c.kind,
-            parameter: c.parameter,
-            range: [c.start, c.stop],
-        }),
-        max_work_periods: limits.max_work,
-    };
-    let mut stepper = Continuation::new(settings);
-    let mut counted = ContinuationStats::default();
+    let mut counted = stepper.stats();
     while !stepper.is_finished() {
         let lines = run_task(pool, cancel, || {
             let poll = || cancel.is_cancelled();
@@ -446,8 +451,9 @@ fn run(
         if cancel.is_cancelled() {
             return Err(cancel.error());
         }
-        for line in lines {
-            if emit(line).is_break() {
+        let last = lines.len().saturating_sub(1);
+        for (k, line) in lines.into_iter().enumerate() {
+            if emit(line, (k == last).then_some(&stepper)).is_break() {
                 cancel.cancel();
                 return Err(JobError::Cancelled);
             }
@@ -462,4 +468,214 @@ fn run(
         stats: totals.stats,
         elapsed_ms: started.elapsed().as_secs_f64() * 1e3,
     })
+}
+
+/// The first branch's orbit: given, or found by the start simulation (one pool task).
+fn start_orbit(
+    spec: &ContinuationSpec,
+    base: &GearPair,
+    pool: &rayon::ThreadPool,
+    cancel: &Cancel,
+    counters: &WorkCounters,
+) -> Result<([f64; 2], u32), JobError> {
+    if let (Some(y), Some(p)) = (spec.initial, spec.period) {
+        return Ok((y, p));
+    }
+    let from = spec.initial.unwrap_or([0.0, 0.0]);
+    let model = spec.parameter.apply(base, spec.start).expect("validated");
+    let rs = spec.start_settings();
+    let t = run_task(pool, cancel, || {
+        run_trajectory(
+            &model.equation(),
+            &rs,
+            from,
+            TrajectoryOptions::default(),
+            cancel,
+        )
+    })?;
+    counters.add(1, rs.periods());
+    let detected = match t.motion {
+        Motion::Periodic { period } => Some(period),
+        _ => None,
+    };
+    let Some(p) = spec.period.or(detected) else {
+        let mut problems = Problems::default();
+        problems.push(
+            "initial",
+            format!(
+                "the motion at {} = {} from [{}, {}] is {:?}, not periodic with a period ≤ \
+                 max_period ({}): give the initial state and period of an orbit",
+                parameter_name(spec.parameter),
+                spec.start,
+                from[0],
+                from[1],
+                t.motion,
+                spec.max_period
+            ),
+        );
+        return Err(JobError::Invalid(problems));
+    };
+    Ok((t.final_state, p))
+}
+
+/// The stepper's settings for `spec` (the initial state and period still to be set).
+fn stepper_settings(spec: &ContinuationSpec, base: GearPair, limits: &Limits) -> Settings {
+    Settings {
+        base,
+        parameter: spec.parameter,
+        start: spec.start,
+        stop: spec.stop,
+        initial: [0.0, 0.0],
+        period: 1,
+        step: spec.step,
+        min_step: spec.min_step,
+        max_step: spec.max_step,
+        max_points: spec.max_points,
+        tolerance: spec.tolerance,
+        solver: spec.solver,
+        branch_switching: spec.branch_switching,
+        max_period: spec.max_period,
+        curve: spec.curve.map(|c| CurveSettings {
+            kind: c.kind,
+            parameter: c.parameter,
+            range: [c.start, c.stop],
+        }),
+        max_work_periods: limits.max_work,
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::jobs::SweepParameter;
+
+    /// One step's lines (a step that produced none is not seen) and the stepper's snapshot
+    /// after it, as stored.
+    struct Step {
+        lines: Vec<Line>,
+        snapshot: String,
+    }
+
+    fn uninterrupted(spec: &ContinuationSpec) -> (Vec<Step>, ContinuationSummary) {
+        let pool = rayon::ThreadPoolBuilder::new()
+            .num_threads(1)
+            .build()
+            .unwrap();
+        let mut steps = Vec::new();
+        let mut lines = Vec::new();
+        let summary = continuation_from(
+            spec,
+            &Limits::default(),
+            ContinuationStart::Find,
+            &pool,
+            &Cancel::new(),
+            &WorkCounters::default(),
+            |l, stepper| {
+                lines.push(l);
+                if let Some(c) = stepper {
+                    steps.push(Step {
+                        lines: std::mem::take(&mut lines),
+                        snapshot: serde_json::to_string(&c.snapshot()).unwrap(),
+                    });
+                }
+                ControlFlow::Continue(())
+            },
+        )
+        .unwrap();
+        assert!(
+            lines.is_empty(),
+            "every step's last line carries the stepper"
+        );
+        (steps, summary)
+    }
+
+    /// From every step's snapshot (through its JSON), a resumed stepper's next steps give
+    /// the lines and the snapshot the uninterrupted stepper gave, and from the last one it
+    /// ends with the same totals. Returns the snapshots, to check what they covered.
+    fn every_snapshot_resumes_exactly(spec: &ContinuationSpec) -> Vec<serde_json::Value> {
+        let limits = Limits::default();
+        let (steps, summary) = uninterrupted(spec);
+        assert!(steps.len() > 10, "{} steps", steps.len());
+        let settings = || stepper_settings(spec, spec.prepare(&limits).unwrap(), &limits);
+        for (k, step) in steps.iter().enumerate() {
+            let snapshot: Snapshot = serde_json::from_str(&step.snapshot).unwrap();
+            let mut c = Continuation::resume(settings(), snapshot);
+            let mut lines = Vec::new();
+            while lines.is_empty() && !c.is_finished() {
+                lines = c.step(&|| false).unwrap();
+            }
+            match steps.get(k + 1) {
+                Some(next) => {
+                    assert_eq!(lines, next.lines, "the step after step {k}");
+                    let again = serde_json::to_string(&c.snapshot()).unwrap();
+                    assert_eq!(again, next.snapshot, "the snapshot after step {}", k + 1);
+                }
+                None => {
+                    assert!(lines.is_empty() && c.is_finished());
+                    let t = c.totals();
+                    assert_eq!(
+                        (t.branches, t.curves, t.points, t.bifurcations, t.stats),
+                        (
+                            summary.branches,
+                            summary.curves,
+                            summary.points,
+                            summary.bifurcations,
+                            summary.stats
+                        )
+                    );
+                }
+            }
+        }
+        steps
+            .iter()
+            .map(|s| serde_json::from_str(&s.snapshot).unwrap())
+            .collect()
+    }
+
+    fn has(snapshots: &[serde_json::Value], what: impl Fn(&serde_json::Value) -> bool) -> bool {
+        snapshots.iter().any(what)
+    }
+
+    fn non_empty(v: &serde_json::Value, field: &str) -> bool {
+        v[field].as_array().is_some_and(|a| !a.is_empty())
+    }
+
+    #[test]
+    fn a_branch_switching_tree_resumes_exactly_from_every_step() {
+        // The paper preset's period-1 orbit from Ω = 0.7: period doublings (branch switching
+        // up to period 4, reconnections), folds and grazings.
+        let spec = ContinuationSpec {
+            max_period: 4,
+            max_points: 300,
+            ..ContinuationSpec::default()
+        };
+        let snapshots = every_snapshot_resumes_exactly(&spec);
+        // The snapshots covered the held line, queued branches and reconnections.
+        assert!(has(&snapshots, |s| s["track_held"] == true));
+        assert!(has(&snapshots, |s| non_empty(s, "queue")));
+        assert!(has(&snapshots, |s| non_empty(s, "merges")));
+        assert!(has(&snapshots, |s| non_empty(&s["track"], "pending")));
+    }
+
+    #[test]
+    fn a_two_parameter_curve_resumes_exactly_from_every_step() {
+        let spec = ContinuationSpec {
+            start: 1.75,
+            stop: 1.70,
+            max_period: 1,
+            step: 0.001,
+            max_step: 0.001,
+            max_points: 120,
+            curve: Some(CurveSpec {
+                kind: CurveKind::PeriodDoubling,
+                parameter: SweepParameter::Zeta,
+                start: 0.015,
+                stop: 0.03,
+            }),
+            ..ContinuationSpec::default()
+        };
+        let snapshots = every_snapshot_resumes_exactly(&spec);
+        assert!(has(&snapshots, |s| non_empty(s, "curve_queue")));
+        assert!(has(&snapshots, |s| s["curve_condition"].is_string()));
+    }
 }

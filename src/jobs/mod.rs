@@ -13,10 +13,14 @@ pub mod simulation;
 pub mod sweep;
 
 pub use attractors::{
-    attractor_sweep, attractors, AttractorMethod, AttractorOptions, AttractorSpec,
-    AttractorSweepPoint, AttractorSweepSummary, AttractorsResult, FoundAttractor,
+    attractor_sweep, attractor_sweep_from, attractors, AttractorMethod, AttractorOptions,
+    AttractorSpec, AttractorSweepPoint, AttractorSweepResume, AttractorSweepSummary,
+    AttractorsResult, FoundAttractor,
 };
-pub use continuation::{continuation, ContinuationSpec, ContinuationSummary, CurveSpec};
+pub use continuation::{
+    continuation, continuation_from, continuation_start, ContinuationSpec, ContinuationStart,
+    ContinuationSummary, CurveSpec,
+};
 pub use impact_map::{
     impact_map, impact_map_from, Attractor, ImpactCounts, ImpactMapMethod, ImpactMapResult,
     ImpactMapRow, ImpactMapSpec, ImpactMapStats, ImpactWindow,
