@@ -13,6 +13,7 @@ from .attractor_sweep_summary import AttractorSweepSummary
 from .attractors_result import AttractorsResult
 from .bifurcation import Bifurcation
 from .bifurcation_values_type_0 import BifurcationValuesType0
+from .boundary_refinement import BoundaryRefinement
 from .branch_end import BranchEnd
 from .branch_point import BranchPoint
 from .complex_ import Complex
@@ -155,6 +156,7 @@ __all__ = (
     "AttractorsResult",
     "Bifurcation",
     "BifurcationValuesType0",
+    "BoundaryRefinement",
     "BranchEnd",
     "BranchPoint",
     "Complex",

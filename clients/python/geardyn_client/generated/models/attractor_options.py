@@ -34,6 +34,12 @@ class AttractorOptions:
             map_periods (int | Unset): Cell mapping: mesh periods per map step, 1 ≤ map_periods ≤ 16. Default 4. Default: 4.
             map_tolerance (float | Unset): Cell mapping: dopri5 tolerance of the cell images, 1e-12 ≤ map_tolerance ≤ 1e-3
                 (exact images with the exact solver). Default 1e-6. Default: 1e-06.
+            refine_boundaries (bool | Unset): Cell mapping: give every cell on a basin boundary of the cell map (a
+                neighbour, of
+                the 8, in another basin or the sink) a direct run from its centre, and then the
+                neighbours of every cell whose run disagreed, until no run disagrees: the basins are
+                then those of direct runs from the cell centres, at a fraction of the runs. Default
+                true (false: Hsu's plain cell mapping). Default: True.
             match_distance (float | Unset): Sweeps: largest distance (in (x, v), between Poincaré sets) at which an
                 attractor at
                 one value is taken to continue one at the previous value when no continuation run
@@ -49,6 +55,7 @@ class AttractorOptions:
     margin: float | Unset = 0.5
     map_periods: int | Unset = 4
     map_tolerance: float | Unset = 1e-06
+    refine_boundaries: bool | Unset = True
     match_distance: float | Unset = 0.5
 
     def to_dict(self) -> dict[str, Any]:
@@ -78,6 +85,8 @@ class AttractorOptions:
 
         map_tolerance = self.map_tolerance
 
+        refine_boundaries = self.refine_boundaries
+
         match_distance = self.match_distance
 
         field_dict: dict[str, Any] = {}
@@ -101,6 +110,8 @@ class AttractorOptions:
             field_dict["map_periods"] = map_periods
         if map_tolerance is not UNSET:
             field_dict["map_tolerance"] = map_tolerance
+        if refine_boundaries is not UNSET:
+            field_dict["refine_boundaries"] = refine_boundaries
         if match_distance is not UNSET:
             field_dict["match_distance"] = match_distance
 
@@ -132,6 +143,8 @@ class AttractorOptions:
 
         map_tolerance = d.pop("map_tolerance", UNSET)
 
+        refine_boundaries = d.pop("refine_boundaries", UNSET)
+
         match_distance = d.pop("match_distance", UNSET)
 
         attractor_options = cls(
@@ -144,6 +157,7 @@ class AttractorOptions:
             margin=margin,
             map_periods=map_periods,
             map_tolerance=map_tolerance,
+            refine_boundaries=refine_boundaries,
             match_distance=match_distance,
         )
 

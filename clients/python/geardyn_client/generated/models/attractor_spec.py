@@ -11,6 +11,7 @@ from ..types import UNSET, Unset
 
 if TYPE_CHECKING:
     from ..models.gear_pair import GearPair
+    from ..models.physical_gear_pair import PhysicalGearPair
     from ..models.solver_settings import SolverSettings
 
 
@@ -22,7 +23,10 @@ class AttractorSpec:
     """`POST /v1/attractors`: every attractor reached from a set of initial states.
 
     Attributes:
-        model (GearPair | Unset): The dimensionless gear pair. Every field defaults to the paper preset.
+        model (GearPair | PhysicalGearPair | Unset): The gear pair: the dimensionless model (without `kind`, which the
+            service also accepts as `"kind": "dimensionless"`; every field defaults to the paper preset) or a physical pair
+            (`"kind": "physical"`: geometry, inertias in kg·m², torque in N·m, speed in rpm, backlash and transmission error
+            in µm), resolved once per request to its dimensionless model.
         method (AttractorMethod | Unset): How the initial states are followed to their attractors. Default: 'direct'.
         x_range (list[float] | Unset): Range of x0 `[min, max]` of the initial states. Default `[-2, 2]` (the paper's
             box).
@@ -38,6 +42,11 @@ class AttractorSpec:
         map_periods (int | Unset): Cell mapping: mesh periods per map step, 1 ≤ map_periods ≤ 16. Default 4. Default: 4.
         map_tolerance (float | Unset): Cell mapping: dopri5 tolerance of the cell images, 1e-12 ≤ map_tolerance ≤ 1e-3.
             Default 1e-6. Default: 1e-06.
+        refine_boundaries (bool | Unset): Cell mapping: give every cell on a basin boundary of the cell map (a
+            neighbour,
+            of the 8, in another basin or the sink) a direct run from its centre, and then
+            the neighbours of every cell whose run disagreed, until no run disagrees.
+            Default true (false: Hsu's plain cell mapping). Default: True.
         transient_periods (int | Unset): Mesh periods integrated and discarded before the recorded window (of every
             trajectory of the request). Default 300. Default: 300.
         max_transient_periods (int | Unset): Longest transient (mesh periods) a run is extended to when its Poincaré
@@ -56,7 +65,7 @@ class AttractorSpec:
         solver (SolverSettings | Unset): The integrator and its tolerances.
     """
 
-    model: GearPair | Unset = UNSET
+    model: GearPair | PhysicalGearPair | Unset = UNSET
     method: AttractorMethod | Unset = "direct"
     x_range: list[float] | Unset = UNSET
     v_range: list[float] | Unset = UNSET
@@ -66,6 +75,7 @@ class AttractorSpec:
     margin: float | Unset = 0.5
     map_periods: int | Unset = 4
     map_tolerance: float | Unset = 1e-06
+    refine_boundaries: bool | Unset = True
     transient_periods: int | Unset = 300
     max_transient_periods: int | Unset = 3000
     record_periods: int | Unset = 64
@@ -74,8 +84,14 @@ class AttractorSpec:
     solver: SolverSettings | Unset = UNSET
 
     def to_dict(self) -> dict[str, Any]:
-        model: dict[str, Any] | Unset = UNSET
-        if not isinstance(self.model, Unset):
+        from ..models.gear_pair import GearPair
+
+        model: dict[str, Any] | Unset
+        if isinstance(self.model, Unset):
+            model = UNSET
+        elif isinstance(self.model, GearPair):
+            model = self.model.to_dict()
+        else:
             model = self.model.to_dict()
 
         method: str | Unset = UNSET
@@ -103,6 +119,8 @@ class AttractorSpec:
         map_periods = self.map_periods
 
         map_tolerance = self.map_tolerance
+
+        refine_boundaries = self.refine_boundaries
 
         transient_periods = self.transient_periods
 
@@ -141,6 +159,8 @@ class AttractorSpec:
             field_dict["map_periods"] = map_periods
         if map_tolerance is not UNSET:
             field_dict["map_tolerance"] = map_tolerance
+        if refine_boundaries is not UNSET:
+            field_dict["refine_boundaries"] = refine_boundaries
         if transient_periods is not UNSET:
             field_dict["transient_periods"] = transient_periods
         if max_transient_periods is not UNSET:
@@ -159,15 +179,29 @@ class AttractorSpec:
     @classmethod
     def from_dict(cls, src_dict: Mapping[str, Any]) -> Self:
         from ..models.gear_pair import GearPair
+        from ..models.physical_gear_pair import PhysicalGearPair
         from ..models.solver_settings import SolverSettings
 
         d = dict(src_dict)
-        _model = d.pop("model", UNSET)
-        model: GearPair | Unset
-        if isinstance(_model, Unset):
-            model = UNSET
-        else:
-            model = GearPair.from_dict(_model)
+
+        def _parse_model(data: object) -> GearPair | PhysicalGearPair | Unset:
+            if isinstance(data, Unset):
+                return data
+            try:
+                if not isinstance(data, dict):
+                    raise TypeError()
+                componentsschemas_model_type_0 = GearPair.from_dict(data)
+
+                return componentsschemas_model_type_0
+            except (TypeError, ValueError, AttributeError, KeyError):
+                pass
+            if not isinstance(data, dict):
+                raise TypeError()
+            componentsschemas_model_type_1 = PhysicalGearPair.from_dict(data)
+
+            return componentsschemas_model_type_1
+
+        model = _parse_model(d.pop("model", UNSET))
 
         _method = d.pop("method", UNSET)
         method: AttractorMethod | Unset
@@ -191,6 +225,8 @@ class AttractorSpec:
         map_periods = d.pop("map_periods", UNSET)
 
         map_tolerance = d.pop("map_tolerance", UNSET)
+
+        refine_boundaries = d.pop("refine_boundaries", UNSET)
 
         transient_periods = d.pop("transient_periods", UNSET)
 
@@ -220,6 +256,7 @@ class AttractorSpec:
             margin=margin,
             map_periods=map_periods,
             map_tolerance=map_tolerance,
+            refine_boundaries=refine_boundaries,
             transient_periods=transient_periods,
             max_transient_periods=max_transient_periods,
             record_periods=record_periods,

@@ -11,6 +11,7 @@ from ..types import UNSET, Unset
 
 if TYPE_CHECKING:
     from ..models.attractor_stats import AttractorStats
+    from ..models.boundary_refinement import BoundaryRefinement
     from ..models.found_attractor import FoundAttractor
 
 
@@ -28,15 +29,19 @@ class AttractorsResult:
         sink_fraction (float | None | Unset): Cell mapping: fraction of cells whose images leave the cell space (not
             counted in
             the basin fractions). Absent for the direct method.
+        refinement (BoundaryRefinement | None | Unset):
     """
 
     attractors: list[FoundAttractor]
     initial_states: int
     stats: AttractorStats
     sink_fraction: float | None | Unset = UNSET
+    refinement: BoundaryRefinement | None | Unset = UNSET
     additional_properties: dict[str, Any] = _attrs_field(init=False, factory=dict)
 
     def to_dict(self) -> dict[str, Any]:
+        from ..models.boundary_refinement import BoundaryRefinement
+
         attractors = []
         for attractors_item_data in self.attractors:
             attractors_item = attractors_item_data.to_dict()
@@ -52,6 +57,14 @@ class AttractorsResult:
         else:
             sink_fraction = self.sink_fraction
 
+        refinement: dict[str, Any] | None | Unset
+        if isinstance(self.refinement, Unset):
+            refinement = UNSET
+        elif isinstance(self.refinement, BoundaryRefinement):
+            refinement = self.refinement.to_dict()
+        else:
+            refinement = self.refinement
+
         field_dict: dict[str, Any] = {}
         field_dict.update(self.additional_properties)
         field_dict.update(
@@ -63,12 +76,15 @@ class AttractorsResult:
         )
         if sink_fraction is not UNSET:
             field_dict["sink_fraction"] = sink_fraction
+        if refinement is not UNSET:
+            field_dict["refinement"] = refinement
 
         return field_dict
 
     @classmethod
     def from_dict(cls, src_dict: Mapping[str, Any]) -> Self:
         from ..models.attractor_stats import AttractorStats
+        from ..models.boundary_refinement import BoundaryRefinement
         from ..models.found_attractor import FoundAttractor
 
         d = dict(src_dict)
@@ -92,11 +108,29 @@ class AttractorsResult:
 
         sink_fraction = _parse_sink_fraction(d.pop("sink_fraction", UNSET))
 
+        def _parse_refinement(data: object) -> BoundaryRefinement | None | Unset:
+            if data is None:
+                return data
+            if isinstance(data, Unset):
+                return data
+            try:
+                if not isinstance(data, dict):
+                    raise TypeError()
+                refinement_type_1 = BoundaryRefinement.from_dict(data)
+
+                return refinement_type_1
+            except (TypeError, ValueError, AttributeError, KeyError):
+                pass
+            return cast("BoundaryRefinement | None | Unset", data)
+
+        refinement = _parse_refinement(d.pop("refinement", UNSET))
+
         attractors_result = cls(
             attractors=attractors,
             initial_states=initial_states,
             stats=stats,
             sink_fraction=sink_fraction,
+            refinement=refinement,
         )
 
         attractors_result.additional_properties = d

@@ -12,6 +12,7 @@ from ..types import UNSET, Unset
 if TYPE_CHECKING:
     from ..models.curve_spec import CurveSpec
     from ..models.gear_pair import GearPair
+    from ..models.physical_gear_pair import PhysicalGearPair
     from ..models.solver_settings import SolverSettings
 
 
@@ -24,7 +25,10 @@ class ContinuationSpec:
     (and, with `curve`, one of its bifurcations in two).
 
         Attributes:
-            model (GearPair | Unset): The dimensionless gear pair. Every field defaults to the paper preset.
+            model (GearPair | PhysicalGearPair | Unset): The gear pair: the dimensionless model (without `kind`, which the
+                service also accepts as `"kind": "dimensionless"`; every field defaults to the paper preset) or a physical pair
+                (`"kind": "physical"`: geometry, inertias in kg·m², torque in N·m, speed in rpm, backlash and transmission error
+                in µm), resolved once per request to its dimensionless model.
             parameter (SweepParameter | Unset): The parameter a sweep varies. Default: 'omega'.
             start (float | Unset): Where the branch starts; it heads towards `stop`. Default 0.7. Default: 0.7.
             stop (float | Unset): No branch leaves the range between `start` and `stop`. Default 1.9. Default: 1.9.
@@ -50,7 +54,7 @@ class ContinuationSpec:
             curve (CurveSpec | None | Unset):
     """
 
-    model: GearPair | Unset = UNSET
+    model: GearPair | PhysicalGearPair | Unset = UNSET
     parameter: SweepParameter | Unset = "omega"
     start: float | Unset = 0.7
     stop: float | Unset = 1.9
@@ -68,9 +72,14 @@ class ContinuationSpec:
 
     def to_dict(self) -> dict[str, Any]:
         from ..models.curve_spec import CurveSpec
+        from ..models.gear_pair import GearPair
 
-        model: dict[str, Any] | Unset = UNSET
-        if not isinstance(self.model, Unset):
+        model: dict[str, Any] | Unset
+        if isinstance(self.model, Unset):
+            model = UNSET
+        elif isinstance(self.model, GearPair):
+            model = self.model.to_dict()
+        else:
             model = self.model.to_dict()
 
         parameter: str | Unset = UNSET
@@ -162,15 +171,29 @@ class ContinuationSpec:
     def from_dict(cls, src_dict: Mapping[str, Any]) -> Self:
         from ..models.curve_spec import CurveSpec
         from ..models.gear_pair import GearPair
+        from ..models.physical_gear_pair import PhysicalGearPair
         from ..models.solver_settings import SolverSettings
 
         d = dict(src_dict)
-        _model = d.pop("model", UNSET)
-        model: GearPair | Unset
-        if isinstance(_model, Unset):
-            model = UNSET
-        else:
-            model = GearPair.from_dict(_model)
+
+        def _parse_model(data: object) -> GearPair | PhysicalGearPair | Unset:
+            if isinstance(data, Unset):
+                return data
+            try:
+                if not isinstance(data, dict):
+                    raise TypeError()
+                componentsschemas_model_type_0 = GearPair.from_dict(data)
+
+                return componentsschemas_model_type_0
+            except (TypeError, ValueError, AttributeError, KeyError):
+                pass
+            if not isinstance(data, dict):
+                raise TypeError()
+            componentsschemas_model_type_1 = PhysicalGearPair.from_dict(data)
+
+            return componentsschemas_model_type_1
+
+        model = _parse_model(d.pop("model", UNSET))
 
         _parameter = d.pop("parameter", UNSET)
         parameter: SweepParameter | Unset

@@ -12,6 +12,7 @@ from ..types import UNSET, Unset
 
 if TYPE_CHECKING:
     from ..models.gear_pair import GearPair
+    from ..models.physical_gear_pair import PhysicalGearPair
     from ..models.solver_settings import SolverSettings
 
 
@@ -23,7 +24,10 @@ class ImpactMapSpec:
     """`POST /v1/impact-maps`: impact states over a grid of initial states `(x0, v0)`.
 
     Attributes:
-        model (GearPair | Unset): The dimensionless gear pair. Every field defaults to the paper preset.
+        model (GearPair | PhysicalGearPair | Unset): The gear pair: the dimensionless model (without `kind`, which the
+            service also accepts as `"kind": "dimensionless"`; every field defaults to the paper preset) or a physical pair
+            (`"kind": "physical"`: geometry, inertias in kg·m², torque in N·m, speed in rpm, backlash and transmission error
+            in µm), resolved once per request to its dimensionless model.
         x_range (list[float] | Unset): Range of x0 `[min, max]`, both ends are grid nodes. Default `[-2, 2]`.
         v_range (list[float] | Unset): Range of v0 `[min, max]`, both ends are grid nodes. Default `[-2, 1]`.
         grid (list[int] | Unset): Grid nodes `[nx, ny]` along x0 and v0, each ≥ 1. Default `[100, 100]`.
@@ -60,7 +64,7 @@ class ImpactMapSpec:
         solver (SolverSettings | Unset): The integrator and its tolerances.
     """
 
-    model: GearPair | Unset = UNSET
+    model: GearPair | PhysicalGearPair | Unset = UNSET
     x_range: list[float] | Unset = UNSET
     v_range: list[float] | Unset = UNSET
     grid: list[int] | Unset = UNSET
@@ -77,8 +81,14 @@ class ImpactMapSpec:
     solver: SolverSettings | Unset = UNSET
 
     def to_dict(self) -> dict[str, Any]:
-        model: dict[str, Any] | Unset = UNSET
-        if not isinstance(self.model, Unset):
+        from ..models.gear_pair import GearPair
+
+        model: dict[str, Any] | Unset
+        if isinstance(self.model, Unset):
+            model = UNSET
+        elif isinstance(self.model, GearPair):
+            model = self.model.to_dict()
+        else:
             model = self.model.to_dict()
 
         x_range: list[float] | Unset = UNSET
@@ -160,15 +170,29 @@ class ImpactMapSpec:
     @classmethod
     def from_dict(cls, src_dict: Mapping[str, Any]) -> Self:
         from ..models.gear_pair import GearPair
+        from ..models.physical_gear_pair import PhysicalGearPair
         from ..models.solver_settings import SolverSettings
 
         d = dict(src_dict)
-        _model = d.pop("model", UNSET)
-        model: GearPair | Unset
-        if isinstance(_model, Unset):
-            model = UNSET
-        else:
-            model = GearPair.from_dict(_model)
+
+        def _parse_model(data: object) -> GearPair | PhysicalGearPair | Unset:
+            if isinstance(data, Unset):
+                return data
+            try:
+                if not isinstance(data, dict):
+                    raise TypeError()
+                componentsschemas_model_type_0 = GearPair.from_dict(data)
+
+                return componentsschemas_model_type_0
+            except (TypeError, ValueError, AttributeError, KeyError):
+                pass
+            if not isinstance(data, dict):
+                raise TypeError()
+            componentsschemas_model_type_1 = PhysicalGearPair.from_dict(data)
+
+            return componentsschemas_model_type_1
+
+        model = _parse_model(d.pop("model", UNSET))
 
         x_range = cast(list[float], d.pop("x_range", UNSET))
 

@@ -13,6 +13,7 @@ if TYPE_CHECKING:
     from ..models.attractor_options import AttractorOptions
     from ..models.gear_pair import GearPair
     from ..models.map_axis import MapAxis
+    from ..models.physical_gear_pair import PhysicalGearPair
     from ..models.solver_settings import SolverSettings
 
 
@@ -24,7 +25,10 @@ class ParameterMapSpec:
     """`POST /v1/parameter-maps`: motion over a grid of two parameters.
 
     Attributes:
-        model (GearPair | Unset): The dimensionless gear pair. Every field defaults to the paper preset.
+        model (GearPair | PhysicalGearPair | Unset): The gear pair: the dimensionless model (without `kind`, which the
+            service also accepts as `"kind": "dimensionless"`; every field defaults to the paper preset) or a physical pair
+            (`"kind": "physical"`: geometry, inertias in kg·m², torque in N·m, speed in rpm, backlash and transmission error
+            in µm), resolved once per request to its dimensionless model.
         x_parameter (MapAxis | Unset): One axis of a parameter map.
         y_parameter (MapAxis | Unset): One axis of a parameter map.
         initial (list[float] | Unset): Initial state `[x0, v0]` of every node (with continuation: of each row's first
@@ -56,7 +60,7 @@ class ParameterMapSpec:
         solver (SolverSettings | Unset): The integrator and its tolerances.
     """
 
-    model: GearPair | Unset = UNSET
+    model: GearPair | PhysicalGearPair | Unset = UNSET
     x_parameter: MapAxis | Unset = UNSET
     y_parameter: MapAxis | Unset = UNSET
     initial: list[float] | Unset = UNSET
@@ -73,9 +77,14 @@ class ParameterMapSpec:
 
     def to_dict(self) -> dict[str, Any]:
         from ..models.attractor_options import AttractorOptions
+        from ..models.gear_pair import GearPair
 
-        model: dict[str, Any] | Unset = UNSET
-        if not isinstance(self.model, Unset):
+        model: dict[str, Any] | Unset
+        if isinstance(self.model, Unset):
+            model = UNSET
+        elif isinstance(self.model, GearPair):
+            model = self.model.to_dict()
+        else:
             model = self.model.to_dict()
 
         x_parameter: dict[str, Any] | Unset = UNSET
@@ -159,15 +168,29 @@ class ParameterMapSpec:
         from ..models.attractor_options import AttractorOptions
         from ..models.gear_pair import GearPair
         from ..models.map_axis import MapAxis
+        from ..models.physical_gear_pair import PhysicalGearPair
         from ..models.solver_settings import SolverSettings
 
         d = dict(src_dict)
-        _model = d.pop("model", UNSET)
-        model: GearPair | Unset
-        if isinstance(_model, Unset):
-            model = UNSET
-        else:
-            model = GearPair.from_dict(_model)
+
+        def _parse_model(data: object) -> GearPair | PhysicalGearPair | Unset:
+            if isinstance(data, Unset):
+                return data
+            try:
+                if not isinstance(data, dict):
+                    raise TypeError()
+                componentsschemas_model_type_0 = GearPair.from_dict(data)
+
+                return componentsschemas_model_type_0
+            except (TypeError, ValueError, AttributeError, KeyError):
+                pass
+            if not isinstance(data, dict):
+                raise TypeError()
+            componentsschemas_model_type_1 = PhysicalGearPair.from_dict(data)
+
+            return componentsschemas_model_type_1
+
+        model = _parse_model(d.pop("model", UNSET))
 
         _x_parameter = d.pop("x_parameter", UNSET)
         x_parameter: MapAxis | Unset
