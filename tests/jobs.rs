@@ -1372,13 +1372,17 @@ async fn identical_jobs_submitted_together_compute_once() {
 async fn cancelling_the_first_of_two_identical_jobs_leaves_the_other_its_result() {
     let tmp = tempfile::tempdir().unwrap();
     let s = start(Some(tmp.path())).await;
-    let body = json!({"kind": "sweep", "spec": crash_sweep()});
+    // Five times the crash sweep's transient: long enough on an idle machine that the
+    // first is still running when the second has followed it for 20 points.
+    let mut spec = crash_sweep();
+    spec["transient_periods"] = json!(2000);
+    let body = json!({"kind": "sweep", "spec": spec});
     let first = submit_id(&s, &body, None).await;
     wait_for(&s.client, &s.base, &first, |j| j["status"] == "running").await;
     let second = submit_id(&s, &body, None).await;
     // The second follows the first: it reports the first's progress as it is made.
     let j = wait_for(&s.client, &s.base, &second, |j| {
-        j["progress"]["done"].as_u64() >= Some(10) || is_finished(j)
+        j["progress"]["done"].as_u64() >= Some(20) || is_finished(j)
     })
     .await;
     assert_eq!(j["status"], "running", "{j}");
@@ -1394,12 +1398,16 @@ async fn cancelling_the_first_of_two_identical_jobs_leaves_the_other_its_result(
     let b = wait_for(&s.client, &s.base, &second, is_finished).await;
     assert_eq!(b["status"], "succeeded", "{b}");
     let (_, _, got) = job_result(&s, &second, "application/x-ndjson").await;
-    assert_same_sweep(&lines(&got), &reference_sweep(&crash_sweep()).await);
+    assert_same_sweep(&lines(&got), &reference_sweep(&spec).await);
     // The second took the computation over after the points the first had stored (not
-    // from the start): at most the points in flight at the cancel are integrated twice.
+    // from the start, which would be at least 40 + 20): only the points the first had
+    // computed but not delivered when it was cancelled are integrated twice — at most one
+    // task in flight and 8 results waiting per pool thread (2 threads), see
+    // jobs::scheduler::{WINDOW_PER_THREAD, REORDER_PER_THREAD}.
     let trajectories = work_done(&s).await.0;
+    let undelivered = 2 * (1 + 8);
     assert!(
-        (40..50).contains(&trajectories),
+        (40..=40 + undelivered).contains(&trajectories),
         "{trajectories} trajectories for 40 points"
     );
 }

@@ -296,8 +296,7 @@ async function main() {
 
   // ---- attractors at the paper's point: Ω = 0.7 over the box [−2, 2] × [−2, 1] ----
   // Cell mapping on 80 × 60 cells, 8 periods a step (as tests/attractors.rs): the paper's
-  // three attractors. (The direct method on a grid also finds a period-5 orbit with a basin
-  // of about 1 %.)
+  // three attractors and a period-5 orbit with a basin of about 1 %.
   await click("reset-preset");
   await setValue("omega", "0.7");
   await setValue("x-min", "-2");
@@ -316,8 +315,10 @@ async function main() {
   await runAndWait("run-attractors", "an attractor search at Ω = 0.7", 120000);
   const found = await evaluate(`Array.from(document.querySelectorAll('#attractors-found tbody tr')).map((r) => Array.from(r.cells).map((c) => c.textContent))`);
   const periods = found.map((r) => r[2] + ", " + r[3]).sort();
-  check(found.length === 3, `three attractors at the paper's point (${JSON.stringify(found.map((r) => r.slice(0, 5)))})`);
-  check(JSON.stringify(periods) === JSON.stringify(["periodic (period 1), double-sided", "periodic (period 2), single-sided", "periodic (period 3), double-sided"]), `of periods 1, 2 and 3, double-, single- and double-sided (${JSON.stringify(periods)})`);
+  // Cell mapping with its boundary refinement finds the small period-5 attractor too (a
+  // stable orbit; tests/attractors.rs checks its Floquet multipliers).
+  check(found.length === 4, `four attractors at the paper's point (${JSON.stringify(found.map((r) => r.slice(0, 5)))})`);
+  check(JSON.stringify(periods) === JSON.stringify(["periodic (period 1), double-sided", "periodic (period 2), single-sided", "periodic (period 3), double-sided", "periodic (period 5), single-sided"]), `of periods 1, 2, 3 and 5, double-, single-, double- and single-sided (${JSON.stringify(periods)})`);
   const fractions = found.map((r) => Number(/^([\d.]+) %/.exec(r[4])[1]));
   check(Math.abs(fractions.reduce((a, b) => a + b, 0) - 100) < 0.05, `their basin fractions sum to 100 % (${fractions})`);
   // From 300 random initial states (direct runs): the same three among what is found, each
