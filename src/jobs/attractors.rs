@@ -17,7 +17,7 @@ use super::{
 };
 use crate::analysis::attractors::{group_runs, match_attractors, representative, same_attractor};
 use crate::analysis::{ImpactState, Motion};
-use crate::model::{GearEquation, GearPair, Problems};
+use crate::model::{DimensionlessModel, GearEquation, GearPair, Problems};
 use crate::solve::{integrate, Observer, RunLimits, SolverMethod, SolverSettings, SolverStats};
 
 /// How the initial states are followed to their attractors.
@@ -352,6 +352,10 @@ pub struct AttractorsResult {
     /// and how many of those runs ended elsewhere than the cell map said. Absent otherwise.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub refinement: Option<BoundaryRefinement>,
+    /// For a physical model: the dimensionless model it was resolved to, with k_m, m_e, ω_n,
+    /// the mesh frequency in Hz and every conversion factor.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub dimensionless_model: Option<DimensionlessModel>,
     pub stats: AttractorStats,
     /// The initial states (cell mapping: the cell centres of the box), for the basins
     /// figure; not part of the JSON answer.
@@ -656,6 +660,7 @@ pub fn search(
             initial_states: opts.initial_states(),
             sink_fraction,
             refinement,
+            dimensionless_model: None,
             stats: AttractorStats {
                 trajectories,
                 solver: stats,
@@ -893,9 +898,9 @@ pub fn attractors(
     counters: &WorkCounters,
 ) -> Result<AttractorsResult, JobError> {
     spec.validate(limits)?;
-    let model = spec.model.resolved()?;
+    let (model, dimensionless_model) = spec.model.resolved_physical()?;
     let rs = exact_where_possible(spec.run_settings(), &model);
-    search(
+    let s = search(
         &model,
         &rs,
         &spec.options(),
@@ -904,8 +909,11 @@ pub fn attractors(
         pool,
         cancel,
         counters,
-    )
-    .map(|s| s.result)
+    )?;
+    Ok(AttractorsResult {
+        dimensionless_model,
+        ..s.result
+    })
 }
 
 /// One parameter value of a sweep with attractors (one NDJSON line, `"type": "attractors"`).

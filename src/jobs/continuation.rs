@@ -16,7 +16,7 @@ use crate::continuation::{
     parameter_name, parameter_value, Continuation, ContinuationStats, CurveKind, CurveSettings,
     Line, Settings, Snapshot, StartError,
 };
-use crate::model::{GearPair, Problems};
+use crate::model::{DimensionlessModel, GearPair, Problems};
 use crate::solve::{SolverMethod, SolverSettings};
 
 /// Largest `max_period`: every line carries up to that many Poincaré points.
@@ -114,7 +114,7 @@ impl Default for ContinuationSpec {
 }
 
 /// The end of a continuation (the `done` line).
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, ToSchema)]
+#[derive(Debug, Clone, PartialEq, Serialize, ToSchema)]
 pub struct ContinuationSummary {
     /// Branches started (ids 0 … branches − 1).
     pub branches: u32,
@@ -124,6 +124,10 @@ pub struct ContinuationSummary {
     pub points: u64,
     /// Bifurcation lines.
     pub bifurcations: u64,
+    /// For a physical model: the dimensionless model it was resolved to, with k_m, m_e, ω_n,
+    /// the mesh frequency in Hz and every conversion factor.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub dimensionless_model: Option<DimensionlessModel>,
     /// Work counters.
     pub stats: ContinuationStats,
     /// Wall time, milliseconds.
@@ -159,7 +163,7 @@ impl ContinuationSpec {
 
     /// Checks the request (no physics: cheap enough for the async side).
     pub fn validate(&self, limits: &Limits) -> Result<(), JobError> {
-        if let Some((dimensionless, _)) = super::physical::dimensionless_continuation(self)? {
+        if let Some((dimensionless, _, _)) = super::physical::dimensionless_continuation(self)? {
             return dimensionless.validate(limits);
         }
         self.prepare(limits).map(|_| ())
@@ -201,6 +205,14 @@ impl ContinuationSpec {
 
     /// Validates, then returns the model with a geometry-derived stiffness resolved.
     pub fn prepare(&self, limits: &Limits) -> Result<GearPair, JobError> {
+        self.prepare_physical(limits).map(|(base, _)| base)
+    }
+
+    /// `prepare`, with the resolution of a physical model (its conversion) besides.
+    pub fn prepare_physical(
+        &self,
+        limits: &Limits,
+    ) -> Result<(GearPair, Option<DimensionlessModel>), JobError> {
         let mut problems = Problems::default();
         self.model.validate("model", &mut problems);
         if let Some(y) = self.initial {
@@ -276,10 +288,10 @@ impl ContinuationSpec {
         if self.start == self.stop {
             problems.push("stop", "must differ from start");
         }
-        let base = if problems.is_empty() {
-            self.model.resolved()?
+        let (base, physical) = if problems.is_empty() {
+            self.model.resolved_physical()?
         } else {
-            self.model.clone()
+            (self.model.clone(), None)
         };
         Self::check_parameter_range(
             &base,
@@ -332,7 +344,7 @@ impl ContinuationSpec {
                 per_point / u64::from(self.max_period.max(1))
             ),
         )?;
-        Ok(base)
+        Ok((base, physical))
     }
 }
 
@@ -371,7 +383,7 @@ pub fn continuation_start(
     counters: &WorkCounters,
 ) -> Result<([f64; 2], u32), JobError> {
     // speed_rpm / torque_nm: the orbit of the continuation in Ω / fm (the same state).
-    if let Some((dimensionless, _)) = super::physical::dimensionless_continuation(spec)? {
+    if let Some((dimensionless, _, _)) = super::physical::dimensionless_continuation(spec)? {
         return continuation_start(&dimensionless, limits, pool, cancel, counters);
     }
     let base = spec.prepare(limits)?;
@@ -393,9 +405,9 @@ pub fn continuation_from(
 ) -> Result<ContinuationSummary, JobError> {
     // speed_rpm / torque_nm: the continuation in Ω / fm, its lines converted back (the
     // stepper, and so a snapshot, is the dimensionless one's).
-    if let Some((dimensionless, axes)) = super::physical::dimensionless_continuation(spec)? {
+    if let Some((dimensionless, axes, d)) = super::physical::dimensionless_continuation(spec)? {
         let first = axes.iter().copied().find(|a| a.physical == spec.parameter);
-        return run(
+        let summary = run(
             &dimensionless,
             limits,
             start,
@@ -403,7 +415,11 @@ pub fn continuation_from(
             cancel,
             counters,
             |line, stepper| emit(super::physical::physical_line(line, first, &axes), stepper),
-        );
+        )?;
+        return Ok(ContinuationSummary {
+            dimensionless_model: Some(d),
+            ..summary
+        });
     }
     run(spec, limits, start, pool, cancel, counters, emit)
 }
@@ -417,7 +433,7 @@ fn run(
     counters: &WorkCounters,
     mut emit: impl FnMut(Line, Option<&Continuation>) -> ControlFlow<()> + Send,
 ) -> Result<ContinuationSummary, JobError> {
-    let base = spec.prepare(limits)?;
+    let (base, dimensionless_model) = spec.prepare_physical(limits)?;
     let started = Instant::now();
     let mut stepper = match start {
         ContinuationStart::Resume(snapshot) => {
@@ -465,6 +481,7 @@ fn run(
         curves: totals.curves,
         points: totals.points,
         bifurcations: totals.bifurcations,
+        dimensionless_model,
         stats: totals.stats,
         elapsed_ms: started.elapsed().as_secs_f64() * 1e3,
     })

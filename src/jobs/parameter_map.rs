@@ -14,7 +14,7 @@ use super::run_settings::request_spec;
 use super::simulation::{check_initial, run_trajectory, Trajectory, TrajectoryOptions};
 use super::{Cancel, ImpactCounts, JobError, Limits, RunSettings, SweepParameter, WorkCounters};
 use crate::analysis::{monodromy, ImpactState, Motion};
-use crate::model::{GearPair, PhysicalConversion, Problems};
+use crate::model::{DimensionlessModel, GearPair, PhysicalConversion, Problems};
 use crate::solve::{RunLimits, SolverStats};
 
 /// One axis of a parameter map.
@@ -201,6 +201,10 @@ pub struct ParameterMapSummary {
     pub motions: MotionCounts,
     /// Nodes per impact state.
     pub impacts: ImpactCounts,
+    /// For a physical model: the dimensionless model it was resolved to, with k_m, m_e, ω_n,
+    /// the mesh frequency in Hz and every conversion factor.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub dimensionless_model: Option<DimensionlessModel>,
     pub stats: ParameterMapStats,
 }
 
@@ -229,15 +233,15 @@ impl ParameterMapSpec {
 
     /// Validates, then returns the base model (geometry-derived stiffness resolved).
     pub fn prepare(&self, limits: &Limits) -> Result<GearPair, JobError> {
-        self.prepare_with_conversion(limits).map(|(base, _)| base)
+        self.prepare_physical(limits).map(|(base, _)| base)
     }
 
-    /// `prepare`, with a physical model's conversion (the `speed_rpm` / `torque_nm` axes map
-    /// to Ω / fm through it).
-    fn prepare_with_conversion(
+    /// `prepare`, with the resolution of a physical model besides (the `speed_rpm` /
+    /// `torque_nm` axes map to Ω / fm through its conversion).
+    pub fn prepare_physical(
         &self,
         limits: &Limits,
-    ) -> Result<(GearPair, Option<PhysicalConversion>), JobError> {
+    ) -> Result<(GearPair, Option<DimensionlessModel>), JobError> {
         let mut problems = Problems::default();
         self.model.validate("model", &mut problems);
         check_initial("initial", self.initial, &mut problems);
@@ -301,14 +305,12 @@ impl ParameterMapSpec {
                 "must differ from x_parameter.parameter",
             );
         }
-        let (base, conversion) = match self.model.resolve_physical() {
-            Some(d) if problems.is_empty() => {
-                let d = d?;
-                (d.model, Some(d.conversion))
-            }
-            _ if problems.is_empty() => (self.model.resolved()?, None),
-            _ => (self.model.clone(), None),
+        let (base, physical) = if problems.is_empty() {
+            self.model.resolved_physical()?
+        } else {
+            (self.model.clone(), None)
         };
+        let conversion = physical.as_ref().map(|d| &d.conversion);
         if problems.is_empty() {
             // The valid ranges are intervals, so four valid corners mean a valid grid.
             'corners: for (xe, x) in [
@@ -319,7 +321,7 @@ impl ParameterMapSpec {
                     ("start", self.y_parameter.start),
                     ("stop", self.y_parameter.stop),
                 ] {
-                    match self.node_model(&base, conversion.as_ref(), x, y) {
+                    match self.node_model(&base, conversion, x, y) {
                         None => {
                             problems.push(
                                 "x_parameter.parameter",
@@ -365,7 +367,7 @@ impl ParameterMapSpec {
                 "the work (nodes × periods per node)",
             )?,
         }
-        Ok((base, conversion))
+        Ok((base, physical))
     }
 
     /// The model at node (x, y); a physical axis through the conversion.
@@ -593,7 +595,8 @@ pub fn parameter_map_from(
     keep_rows: bool,
     mut on_row: impl FnMut(&ParameterMapRow) -> ControlFlow<()> + Send,
 ) -> Result<ParameterMapResult, JobError> {
-    let (base, conversion) = spec.prepare_with_conversion(limits)?;
+    let (base, physical) = spec.prepare_physical(limits)?;
+    let conversion = physical.as_ref().map(|d| d.conversion.clone());
     let started = Instant::now();
     let xs = spec.x_parameter.values();
     let ys = spec.y_parameter.values();
@@ -741,6 +744,7 @@ pub fn parameter_map_from(
             y_values: ys.clone(),
             motions,
             impacts,
+            dimensionless_model: physical,
             stats: ParameterMapStats {
                 trajectories,
                 solver,

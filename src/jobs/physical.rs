@@ -118,10 +118,18 @@ pub(crate) fn check_physical_ends(
 
 /// A continuation whose parameter (or curve parameter) is `speed_rpm` / `torque_nm`, as the
 /// continuation in Ω / fm of the resolved dimensionless model, with the axes to convert its
-/// lines back; `None` when no parameter is physical. Steps stay in the dimensionless units.
+/// lines back and the resolution; `None` when no parameter is physical. Steps stay in the
+/// dimensionless units.
 pub fn dimensionless_continuation(
     spec: &super::ContinuationSpec,
-) -> Result<Option<(super::ContinuationSpec, Vec<PhysicalAxis>)>, super::JobError> {
+) -> Result<
+    Option<(
+        super::ContinuationSpec,
+        Vec<PhysicalAxis>,
+        DimensionlessModel,
+    )>,
+    super::JobError,
+> {
     let curve_physical = spec
         .curve
         .is_some_and(|c| c.parameter.is_physical_parameter());
@@ -171,7 +179,7 @@ pub fn dimensionless_continuation(
             axes.push(a);
         }
     }
-    Ok(Some((out, axes)))
+    Ok(Some((out, axes, d)))
 }
 
 /// A continuation line of the dimensionless continuation in physical terms: the followed

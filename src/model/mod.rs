@@ -96,6 +96,18 @@ impl GearPair {
     pub fn resolve_physical(&self) -> Option<Result<DimensionlessModel, Problems>> {
         self.physical.as_ref().map(|p| p.resolve("model"))
     }
+
+    /// [`GearPair::resolved`], with a physical model's resolution besides (the model it maps
+    /// to and its conversion; `None` for a dimensionless model), resolved once.
+    pub fn resolved_physical(&self) -> Result<(GearPair, Option<DimensionlessModel>), Problems> {
+        match self.resolve_physical() {
+            Some(d) => {
+                let d = d?;
+                Ok((d.model.clone(), Some(d)))
+            }
+            None => Ok((self.resolved()?, None)),
+        }
+    }
 }
 
 /// Backlash (dead-zone) function `f(x)`.

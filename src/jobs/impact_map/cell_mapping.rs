@@ -308,6 +308,7 @@ pub(super) fn cell_mapping(
         counts,
         attractors: Some(attractors),
         sink_fraction: Some(sink as f64 / grid_cells as f64),
+        dimensionless_model: None,
         stats: ImpactMapStats {
             cells: cells as u64,
             trajectories: trajectories.len() as u64,

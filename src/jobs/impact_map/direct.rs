@@ -132,6 +132,7 @@ pub(super) fn direct(
         counts,
         attractors: None,
         sink_fraction: None,
+        dimensionless_model: None,
         stats: ImpactMapStats {
             cells: spec.cells(),
             trajectories: spec.cells(),

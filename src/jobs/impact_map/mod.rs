@@ -56,9 +56,10 @@ pub fn impact_map_from(
     keep_rows: bool,
     on_row: impl FnMut(&ImpactMapRow) -> ControlFlow<()> + Send,
 ) -> Result<ImpactMapResult, JobError> {
-    let model = super::run_task(pool, cancel, || spec.prepare(limits))?;
+    let (model, dimensionless_model) =
+        super::run_task(pool, cancel, || spec.prepare_physical(limits))?;
     let eq = model.equation();
-    match spec.method {
+    let result = match spec.method {
         ImpactMapMethod::Direct => {
             // With the resolved model, so that a worker given this spec needs no stiffness fit.
             let spec = ImpactMapSpec {
@@ -72,5 +73,9 @@ pub fn impact_map_from(
         ImpactMapMethod::CellMapping => {
             cell_mapping::cell_mapping(spec, limits, &eq, pool, cancel, counters, keep_rows, on_row)
         }
-    }
+    }?;
+    Ok(ImpactMapResult {
+        dimensionless_model,
+        ..result
+    })
 }

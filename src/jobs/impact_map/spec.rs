@@ -6,7 +6,7 @@ use utoipa::ToSchema;
 use crate::analysis::{ImpactState, Motion};
 use crate::jobs::run_settings::request_spec;
 use crate::jobs::{JobError, Limits};
-use crate::model::{GearPair, Problems};
+use crate::model::{DimensionlessModel, GearPair, Problems};
 use crate::solve::SolverStats;
 
 /// How the grid is classified.
@@ -212,6 +212,10 @@ pub struct ImpactMapResult {
     /// Cell mapping: fraction of cells whose images leave the box (the sink cell's basin).
     #[serde(skip_serializing_if = "Option::is_none")]
     pub sink_fraction: Option<f64>,
+    /// For a physical model: the dimensionless model it was resolved to, with k_m, m_e, ω_n,
+    /// the mesh frequency in Hz and every conversion factor.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub dimensionless_model: Option<DimensionlessModel>,
     /// Work counters and wall time of the map.
     pub stats: ImpactMapStats,
 }
@@ -363,7 +367,15 @@ impl ImpactMapSpec {
     /// fit: the one potential-energy computation of the request (validation checks the
     /// geometry's fields without it, so a busy service still answers bad requests cheaply).
     pub fn prepare(&self, limits: &Limits) -> Result<GearPair, JobError> {
+        self.prepare_physical(limits).map(|(model, _)| model)
+    }
+
+    /// `prepare`, with the resolution of a physical model (its conversion) besides.
+    pub fn prepare_physical(
+        &self,
+        limits: &Limits,
+    ) -> Result<(GearPair, Option<DimensionlessModel>), JobError> {
         self.validate(limits)?;
-        Ok(self.model.resolved()?)
+        Ok(self.model.resolved_physical()?)
     }
 }
