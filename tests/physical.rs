@@ -8,14 +8,15 @@ use std::ops::ControlFlow;
 
 use geardyn::continuation::Line;
 use geardyn::jobs::{
-    continuation, parameter_map, simulate, sweep, Cancel, ContinuationSpec, JobError, Limits,
-    MapAxis, ParameterMapResult, ParameterMapSpec, SimulationSpec, SweepDirection, SweepParameter,
-    SweepSpec, WorkCounters,
+    attractors, continuation, impact_map, parameter_map, simulate, sweep, AttractorSpec,
+    AttractorsResult, Cancel, ContinuationSpec, ContinuationSummary, ImpactMapMethod,
+    ImpactMapResult, ImpactMapSpec, JobError, Limits, MapAxis, ParameterMapResult,
+    ParameterMapSpec, SimulationSpec, SweepDirection, SweepParameter, SweepSpec, WorkCounters,
 };
 use geardyn::model::gear_geometry::GearGeometry;
 use geardyn::model::iso6336::{coefficients, resonance_speed_rpm, MethodB, SpeedRange};
 use geardyn::model::physical::PhysicalStiffnessFit;
-use geardyn::model::{GearPair, PhysicalGearPair};
+use geardyn::model::{DimensionlessModel, GearPair, PhysicalGearPair};
 use serde_json::{json, Value};
 
 fn rel(a: f64, b: f64) -> f64 {
@@ -955,6 +956,282 @@ fn physical_validation_names_the_field_and_its_unit() {
     let e = fast.resolve("model").unwrap_err();
     assert_eq!(e.0[0].field, "model.speed_rpm");
     assert!(e.0[0].message.contains("rpm"));
+}
+
+fn pool() -> rayon::ThreadPool {
+    rayon::ThreadPoolBuilder::new()
+        .num_threads(2)
+        .build()
+        .unwrap()
+}
+
+fn continuation_summary(spec: &ContinuationSpec) -> ContinuationSummary {
+    continuation(
+        spec,
+        &Limits::default(),
+        &pool(),
+        &Cancel::new(),
+        &WorkCounters::default(),
+        |_| ControlFlow::Continue(()),
+    )
+    .unwrap()
+}
+
+fn find_attractors(spec: &AttractorSpec) -> AttractorsResult {
+    attractors(
+        spec,
+        &Limits::default(),
+        &pool(),
+        &Cancel::new(),
+        &WorkCounters::default(),
+    )
+    .unwrap()
+}
+
+fn impact(spec: &ImpactMapSpec) -> ImpactMapResult {
+    impact_map(
+        spec,
+        &Limits::default(),
+        &pool(),
+        &Cancel::new(),
+        &WorkCounters::default(),
+        true,
+        |_| ControlFlow::Continue(()),
+    )
+    .unwrap()
+}
+
+/// `echo` is `expected` field by field: every number of the model and of the conversion
+/// exactly (the same resolution of the same physical pair).
+fn same_echo(what: &str, echo: Option<&DimensionlessModel>, expected: &DimensionlessModel) {
+    let echo = echo.unwrap_or_else(|| panic!("{what}: no dimensionless_model"));
+    let (e, x) = (&echo.conversion, &expected.conversion);
+    assert_eq!(
+        e.mean_mesh_stiffness_n_per_m, x.mean_mesh_stiffness_n_per_m,
+        "{what}: k_m"
+    );
+    assert_eq!(e.effective_mass_kg, x.effective_mass_kg, "{what}: m_e");
+    assert_eq!(
+        e.natural_frequency_rad_s, x.natural_frequency_rad_s,
+        "{what}: ω_n"
+    );
+    assert_eq!(
+        e.mesh_frequency_hz, x.mesh_frequency_hz,
+        "{what}: mesh frequency"
+    );
+    assert_eq!(echo.model.omega, expected.model.omega, "{what}: Ω");
+    assert_eq!(echo.model.fm, expected.model.fm, "{what}: fm");
+    assert_eq!(echo.model.fah, expected.model.fah, "{what}: fah");
+    // Every factor and every model field, by name, as the response carries them.
+    let (ev, xv) = (
+        serde_json::to_value(echo).unwrap(),
+        serde_json::to_value(expected).unwrap(),
+    );
+    for part in ["conversion", "model"] {
+        let (eo, xo) = (ev[part].as_object().unwrap(), xv[part].as_object().unwrap());
+        assert_eq!(
+            eo.keys().collect::<Vec<_>>(),
+            xo.keys().collect::<Vec<_>>(),
+            "{what}: {part} fields"
+        );
+        for (k, xk) in xo {
+            assert_eq!(&eo[k], xk, "{what}: {part}.{k}");
+        }
+    }
+    assert_eq!(echo, expected, "{what}");
+}
+
+/// The `dimensionless_model` key is absent from `result` as JSON.
+fn no_echo(what: &str, result: &impl serde::Serialize) {
+    let v = serde_json::to_value(result).unwrap();
+    assert!(v.is_object(), "{what}");
+    assert!(v.get("dimensionless_model").is_none(), "{what}: {v}");
+}
+
+#[test]
+fn every_endpoint_echoes_the_dimensionless_model_the_simulation_does() {
+    let pair = readme_pair();
+    let model = physical(pair.clone());
+    let sim = run(&SimulationSpec {
+        model: model.clone(),
+        transient_periods: 50,
+        record_periods: 8,
+        max_period: 4,
+        ..SimulationSpec::default()
+    });
+    let d = sim
+        .dimensionless_model
+        .clone()
+        .expect("the simulation echoes it");
+    // The numbers themselves: z₁ n₁/60 Hz, Ω = (Ω per rpm)·n₁, fm = (fm per N·m)·T₁,
+    // ω_n = √(k_m/m_e).
+    let c = &d.conversion;
+    assert_eq!(c.mesh_frequency_hz, 20.0 * 3000.0 / 60.0);
+    assert!(rel(d.model.omega, c.omega_per_rpm * 3000.0) < 1e-12);
+    assert!(rel(d.model.fm, c.fm_per_nm * 100.0) < 1e-12);
+    assert!(
+        rel(
+            c.natural_frequency_rad_s,
+            (c.mean_mesh_stiffness_n_per_m / c.effective_mass_kg).sqrt()
+        ) < 1e-12
+    );
+    assert!(c.mean_mesh_stiffness_n_per_m > 1e8 && c.effective_mass_kg > 0.0);
+    assert_eq!(d, pair.resolve("model").unwrap());
+
+    // Continuations: in a dimensionless parameter and in speed_rpm (the continuation in Ω of
+    // the resolved model), both of the pair at its own speed and torque.
+    let in_omega = ContinuationSpec {
+        model: model.clone(),
+        parameter: SweepParameter::Omega,
+        start: d.model.omega,
+        stop: d.model.omega * 1.05,
+        max_points: 5,
+        max_period: 2,
+        branch_switching: false,
+        ..ContinuationSpec::default()
+    };
+    let s = continuation_summary(&in_omega);
+    assert!(s.points > 0);
+    same_echo("continuation in omega", s.dimensionless_model.as_ref(), &d);
+    let in_rpm = ContinuationSpec {
+        parameter: SweepParameter::SpeedRpm,
+        start: 3000.0,
+        stop: 3150.0,
+        ..in_omega.clone()
+    };
+    let s = continuation_summary(&in_rpm);
+    assert!(s.points > 0);
+    same_echo(
+        "continuation in speed_rpm",
+        s.dimensionless_model.as_ref(),
+        &d,
+    );
+
+    // Parameter maps: the JSON document and its NDJSON done line (the summary).
+    let map_spec = ParameterMapSpec {
+        model: model.clone(),
+        x_parameter: MapAxis {
+            parameter: SweepParameter::SpeedRpm,
+            start: 2500.0,
+            stop: 3500.0,
+            points: 2,
+        },
+        y_parameter: MapAxis {
+            parameter: SweepParameter::Zeta,
+            start: 0.04,
+            stop: 0.06,
+            points: 2,
+        },
+        transient_periods: 30,
+        record_periods: 8,
+        max_period: 2,
+        ..ParameterMapSpec::default()
+    };
+    let m = map(&map_spec).unwrap();
+    assert_eq!(m.rows.len(), 2);
+    same_echo("parameter map", m.summary.dimensionless_model.as_ref(), &d);
+    let done = serde_json::to_value(&m.summary).unwrap();
+    assert_eq!(
+        done["dimensionless_model"],
+        serde_json::to_value(&d).unwrap()
+    );
+    assert_eq!(
+        serde_json::to_value(&m).unwrap()["dimensionless_model"],
+        done["dimensionless_model"]
+    );
+
+    // Attractors.
+    let attractor_spec = AttractorSpec {
+        model: model.clone(),
+        grid: [3, 2],
+        transient_periods: 30,
+        record_periods: 8,
+        max_period: 2,
+        ..AttractorSpec::default()
+    };
+    let a = find_attractors(&attractor_spec);
+    assert_eq!(a.initial_states, 6);
+    same_echo("attractors", a.dimensionless_model.as_ref(), &d);
+
+    // Impact maps, both methods (the JSON document; the NDJSON summary line is the same
+    // type without its rows).
+    let mut impact_specs = Vec::new();
+    for method in [ImpactMapMethod::Direct, ImpactMapMethod::CellMapping] {
+        let spec = ImpactMapSpec {
+            model: model.clone(),
+            method,
+            grid: [3, 2],
+            transient_periods: 30,
+            record_periods: 8,
+            max_period: 2,
+            ..ImpactMapSpec::default()
+        };
+        let r = impact(&spec);
+        assert_eq!(r.rows.len(), 2);
+        same_echo(
+            &format!("impact map ({method:?})"),
+            r.dimensionless_model.as_ref(),
+            &d,
+        );
+        let summary = ImpactMapResult {
+            rows: Vec::new(),
+            ..r
+        };
+        assert_eq!(
+            serde_json::to_value(&summary).unwrap()["dimensionless_model"],
+            serde_json::to_value(&d).unwrap()
+        );
+        impact_specs.push(spec);
+    }
+
+    // A dimensionless model: no echo anywhere (the outputs are as before).
+    let plain = GearPair::default();
+    no_echo(
+        "simulation",
+        &run(&SimulationSpec {
+            model: plain.clone(),
+            transient_periods: 50,
+            record_periods: 8,
+            max_period: 4,
+            ..SimulationSpec::default()
+        }),
+    );
+    no_echo(
+        "continuation",
+        &continuation_summary(&ContinuationSpec {
+            model: plain.clone(),
+            start: plain.omega,
+            stop: plain.omega * 1.05,
+            ..in_omega
+        }),
+    );
+    let m = map(&ParameterMapSpec {
+        model: plain.clone(),
+        x_parameter: MapAxis {
+            parameter: SweepParameter::Omega,
+            start: 0.6,
+            stop: 0.8,
+            points: 2,
+        },
+        ..map_spec
+    })
+    .unwrap();
+    no_echo("parameter map", &m);
+    no_echo("parameter map done line", &m.summary);
+    no_echo(
+        "attractors",
+        &find_attractors(&AttractorSpec {
+            model: plain.clone(),
+            ..attractor_spec
+        }),
+    );
+    for spec in impact_specs {
+        let r = impact(&ImpactMapSpec {
+            model: plain.clone(),
+            ..spec
+        });
+        no_echo("impact map", &r);
+    }
 }
 
 mod http {
