@@ -42,7 +42,7 @@ pub enum ContinuationLine {
     /// One point of a two-parameter curve.
     CurvePoint(CurvePoint),
     /// The last line of a continuation that completed.
-    Done(ContinuationSummary),
+    Done(Box<ContinuationSummary>),
     /// The last line of a continuation that failed midway.
     Error(StreamError),
 }

@@ -31,7 +31,7 @@ pub enum ImpactMapLine {
     /// One row of the grid (all nodes with the same v0); rows come in index order.
     Row(ImpactMapRow),
     /// The last line of a map that completed: the map without its rows.
-    Summary(ImpactMapResult),
+    Summary(Box<ImpactMapResult>),
     /// The last line of a map that failed midway.
     Error(StreamError),
 }

@@ -37,7 +37,7 @@ pub enum ParameterMapLine {
     /// One row (all x values at one y value); rows come in index order.
     Row(ParameterMapRow),
     /// The last line of a map that completed.
-    Done(ParameterMapSummary),
+    Done(Box<ParameterMapSummary>),
     /// The last line of a map that failed midway.
     Error(StreamError),
 }
