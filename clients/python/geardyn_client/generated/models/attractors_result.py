@@ -12,6 +12,7 @@ from ..types import UNSET, Unset
 if TYPE_CHECKING:
     from ..models.attractor_stats import AttractorStats
     from ..models.boundary_refinement import BoundaryRefinement
+    from ..models.dimensionless_model import DimensionlessModel
     from ..models.found_attractor import FoundAttractor
 
 
@@ -30,6 +31,7 @@ class AttractorsResult:
             counted in
             the basin fractions). Absent for the direct method.
         refinement (BoundaryRefinement | None | Unset):
+        dimensionless_model (DimensionlessModel | None | Unset):
     """
 
     attractors: list[FoundAttractor]
@@ -37,10 +39,12 @@ class AttractorsResult:
     stats: AttractorStats
     sink_fraction: float | None | Unset = UNSET
     refinement: BoundaryRefinement | None | Unset = UNSET
+    dimensionless_model: DimensionlessModel | None | Unset = UNSET
     additional_properties: dict[str, Any] = _attrs_field(init=False, factory=dict)
 
     def to_dict(self) -> dict[str, Any]:
         from ..models.boundary_refinement import BoundaryRefinement
+        from ..models.dimensionless_model import DimensionlessModel
 
         attractors = []
         for attractors_item_data in self.attractors:
@@ -65,6 +69,14 @@ class AttractorsResult:
         else:
             refinement = self.refinement
 
+        dimensionless_model: dict[str, Any] | None | Unset
+        if isinstance(self.dimensionless_model, Unset):
+            dimensionless_model = UNSET
+        elif isinstance(self.dimensionless_model, DimensionlessModel):
+            dimensionless_model = self.dimensionless_model.to_dict()
+        else:
+            dimensionless_model = self.dimensionless_model
+
         field_dict: dict[str, Any] = {}
         field_dict.update(self.additional_properties)
         field_dict.update(
@@ -78,6 +90,8 @@ class AttractorsResult:
             field_dict["sink_fraction"] = sink_fraction
         if refinement is not UNSET:
             field_dict["refinement"] = refinement
+        if dimensionless_model is not UNSET:
+            field_dict["dimensionless_model"] = dimensionless_model
 
         return field_dict
 
@@ -85,6 +99,7 @@ class AttractorsResult:
     def from_dict(cls, src_dict: Mapping[str, Any]) -> Self:
         from ..models.attractor_stats import AttractorStats
         from ..models.boundary_refinement import BoundaryRefinement
+        from ..models.dimensionless_model import DimensionlessModel
         from ..models.found_attractor import FoundAttractor
 
         d = dict(src_dict)
@@ -125,12 +140,34 @@ class AttractorsResult:
 
         refinement = _parse_refinement(d.pop("refinement", UNSET))
 
+        def _parse_dimensionless_model(
+            data: object,
+        ) -> DimensionlessModel | None | Unset:
+            if data is None:
+                return data
+            if isinstance(data, Unset):
+                return data
+            try:
+                if not isinstance(data, dict):
+                    raise TypeError()
+                dimensionless_model_type_1 = DimensionlessModel.from_dict(data)
+
+                return dimensionless_model_type_1
+            except (TypeError, ValueError, AttributeError, KeyError):
+                pass
+            return cast("DimensionlessModel | None | Unset", data)
+
+        dimensionless_model = _parse_dimensionless_model(
+            d.pop("dimensionless_model", UNSET)
+        )
+
         attractors_result = cls(
             attractors=attractors,
             initial_states=initial_states,
             stats=stats,
             sink_fraction=sink_fraction,
             refinement=refinement,
+            dimensionless_model=dimensionless_model,
         )
 
         attractors_result.additional_properties = d

@@ -1,7 +1,7 @@
 from __future__ import annotations
 
 from collections.abc import Mapping
-from typing import TYPE_CHECKING, Any, TypeVar
+from typing import TYPE_CHECKING, Any, TypeVar, cast
 from typing_extensions import Self
 
 from attrs import define as _attrs_define
@@ -11,9 +11,11 @@ from ..models.continuation_line_done_type import (
     ContinuationLineDoneType,
     check_continuation_line_done_type,
 )
+from ..types import UNSET, Unset
 
 if TYPE_CHECKING:
     from ..models.continuation_stats import ContinuationStats
+    from ..models.dimensionless_model import DimensionlessModel
 
 
 T = TypeVar("T", bound="ContinuationLineDone")
@@ -31,6 +33,7 @@ class ContinuationLineDone:
         stats (ContinuationStats): Work done so far.
         elapsed_ms (float): Wall time, milliseconds.
         type_ (ContinuationLineDoneType):
+        dimensionless_model (DimensionlessModel | None | Unset):
     """
 
     branches: int
@@ -40,9 +43,12 @@ class ContinuationLineDone:
     stats: ContinuationStats
     elapsed_ms: float
     type_: ContinuationLineDoneType
+    dimensionless_model: DimensionlessModel | None | Unset = UNSET
     additional_properties: dict[str, Any] = _attrs_field(init=False, factory=dict)
 
     def to_dict(self) -> dict[str, Any]:
+        from ..models.dimensionless_model import DimensionlessModel
+
         branches = self.branches
 
         curves = self.curves
@@ -57,6 +63,14 @@ class ContinuationLineDone:
 
         type_: str = self.type_
 
+        dimensionless_model: dict[str, Any] | None | Unset
+        if isinstance(self.dimensionless_model, Unset):
+            dimensionless_model = UNSET
+        elif isinstance(self.dimensionless_model, DimensionlessModel):
+            dimensionless_model = self.dimensionless_model.to_dict()
+        else:
+            dimensionless_model = self.dimensionless_model
+
         field_dict: dict[str, Any] = {}
         field_dict.update(self.additional_properties)
         field_dict.update(
@@ -70,12 +84,15 @@ class ContinuationLineDone:
                 "type": type_,
             }
         )
+        if dimensionless_model is not UNSET:
+            field_dict["dimensionless_model"] = dimensionless_model
 
         return field_dict
 
     @classmethod
     def from_dict(cls, src_dict: Mapping[str, Any]) -> Self:
         from ..models.continuation_stats import ContinuationStats
+        from ..models.dimensionless_model import DimensionlessModel
 
         d = dict(src_dict)
         branches = d.pop("branches")
@@ -92,6 +109,27 @@ class ContinuationLineDone:
 
         type_ = check_continuation_line_done_type(d.pop("type"))
 
+        def _parse_dimensionless_model(
+            data: object,
+        ) -> DimensionlessModel | None | Unset:
+            if data is None:
+                return data
+            if isinstance(data, Unset):
+                return data
+            try:
+                if not isinstance(data, dict):
+                    raise TypeError()
+                dimensionless_model_type_1 = DimensionlessModel.from_dict(data)
+
+                return dimensionless_model_type_1
+            except (TypeError, ValueError, AttributeError, KeyError):
+                pass
+            return cast("DimensionlessModel | None | Unset", data)
+
+        dimensionless_model = _parse_dimensionless_model(
+            d.pop("dimensionless_model", UNSET)
+        )
+
         continuation_line_done = cls(
             branches=branches,
             curves=curves,
@@ -100,6 +138,7 @@ class ContinuationLineDone:
             stats=stats,
             elapsed_ms=elapsed_ms,
             type_=type_,
+            dimensionless_model=dimensionless_model,
         )
 
         continuation_line_done.additional_properties = d

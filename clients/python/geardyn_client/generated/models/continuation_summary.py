@@ -1,14 +1,17 @@
 from __future__ import annotations
 
 from collections.abc import Mapping
-from typing import TYPE_CHECKING, Any, TypeVar
+from typing import TYPE_CHECKING, Any, TypeVar, cast
 from typing_extensions import Self
 
 from attrs import define as _attrs_define
 from attrs import field as _attrs_field
 
+from ..types import UNSET, Unset
+
 if TYPE_CHECKING:
     from ..models.continuation_stats import ContinuationStats
+    from ..models.dimensionless_model import DimensionlessModel
 
 
 T = TypeVar("T", bound="ContinuationSummary")
@@ -25,6 +28,7 @@ class ContinuationSummary:
         bifurcations (int): Bifurcation lines.
         stats (ContinuationStats): Work done so far.
         elapsed_ms (float): Wall time, milliseconds.
+        dimensionless_model (DimensionlessModel | None | Unset):
     """
 
     branches: int
@@ -33,9 +37,12 @@ class ContinuationSummary:
     bifurcations: int
     stats: ContinuationStats
     elapsed_ms: float
+    dimensionless_model: DimensionlessModel | None | Unset = UNSET
     additional_properties: dict[str, Any] = _attrs_field(init=False, factory=dict)
 
     def to_dict(self) -> dict[str, Any]:
+        from ..models.dimensionless_model import DimensionlessModel
+
         branches = self.branches
 
         curves = self.curves
@@ -47,6 +54,14 @@ class ContinuationSummary:
         stats = self.stats.to_dict()
 
         elapsed_ms = self.elapsed_ms
+
+        dimensionless_model: dict[str, Any] | None | Unset
+        if isinstance(self.dimensionless_model, Unset):
+            dimensionless_model = UNSET
+        elif isinstance(self.dimensionless_model, DimensionlessModel):
+            dimensionless_model = self.dimensionless_model.to_dict()
+        else:
+            dimensionless_model = self.dimensionless_model
 
         field_dict: dict[str, Any] = {}
         field_dict.update(self.additional_properties)
@@ -60,12 +75,15 @@ class ContinuationSummary:
                 "elapsed_ms": elapsed_ms,
             }
         )
+        if dimensionless_model is not UNSET:
+            field_dict["dimensionless_model"] = dimensionless_model
 
         return field_dict
 
     @classmethod
     def from_dict(cls, src_dict: Mapping[str, Any]) -> Self:
         from ..models.continuation_stats import ContinuationStats
+        from ..models.dimensionless_model import DimensionlessModel
 
         d = dict(src_dict)
         branches = d.pop("branches")
@@ -80,6 +98,27 @@ class ContinuationSummary:
 
         elapsed_ms = d.pop("elapsed_ms")
 
+        def _parse_dimensionless_model(
+            data: object,
+        ) -> DimensionlessModel | None | Unset:
+            if data is None:
+                return data
+            if isinstance(data, Unset):
+                return data
+            try:
+                if not isinstance(data, dict):
+                    raise TypeError()
+                dimensionless_model_type_1 = DimensionlessModel.from_dict(data)
+
+                return dimensionless_model_type_1
+            except (TypeError, ValueError, AttributeError, KeyError):
+                pass
+            return cast("DimensionlessModel | None | Unset", data)
+
+        dimensionless_model = _parse_dimensionless_model(
+            d.pop("dimensionless_model", UNSET)
+        )
+
         continuation_summary = cls(
             branches=branches,
             curves=curves,
@@ -87,6 +126,7 @@ class ContinuationSummary:
             bifurcations=bifurcations,
             stats=stats,
             elapsed_ms=elapsed_ms,
+            dimensionless_model=dimensionless_model,
         )
 
         continuation_summary.additional_properties = d

@@ -15,6 +15,7 @@ from ..types import UNSET, Unset
 
 if TYPE_CHECKING:
     from ..models.attractor import Attractor
+    from ..models.dimensionless_model import DimensionlessModel
     from ..models.impact_counts import ImpactCounts
     from ..models.impact_map_row import ImpactMapRow
     from ..models.impact_map_stats import ImpactMapStats
@@ -38,6 +39,7 @@ class ImpactMapLineSummary:
             direct method).
         sink_fraction (float | None | Unset): Cell mapping: fraction of cells whose images leave the box (the sink
             cell's basin).
+        dimensionless_model (DimensionlessModel | None | Unset):
     """
 
     x0: list[float]
@@ -48,9 +50,12 @@ class ImpactMapLineSummary:
     rows: list[ImpactMapRow] | Unset = UNSET
     attractors: list[Attractor] | None | Unset = UNSET
     sink_fraction: float | None | Unset = UNSET
+    dimensionless_model: DimensionlessModel | None | Unset = UNSET
     additional_properties: dict[str, Any] = _attrs_field(init=False, factory=dict)
 
     def to_dict(self) -> dict[str, Any]:
+        from ..models.dimensionless_model import DimensionlessModel
+
         x0 = self.x0
 
         v0 = self.v0
@@ -86,6 +91,14 @@ class ImpactMapLineSummary:
         else:
             sink_fraction = self.sink_fraction
 
+        dimensionless_model: dict[str, Any] | None | Unset
+        if isinstance(self.dimensionless_model, Unset):
+            dimensionless_model = UNSET
+        elif isinstance(self.dimensionless_model, DimensionlessModel):
+            dimensionless_model = self.dimensionless_model.to_dict()
+        else:
+            dimensionless_model = self.dimensionless_model
+
         field_dict: dict[str, Any] = {}
         field_dict.update(self.additional_properties)
         field_dict.update(
@@ -103,12 +116,15 @@ class ImpactMapLineSummary:
             field_dict["attractors"] = attractors
         if sink_fraction is not UNSET:
             field_dict["sink_fraction"] = sink_fraction
+        if dimensionless_model is not UNSET:
+            field_dict["dimensionless_model"] = dimensionless_model
 
         return field_dict
 
     @classmethod
     def from_dict(cls, src_dict: Mapping[str, Any]) -> Self:
         from ..models.attractor import Attractor
+        from ..models.dimensionless_model import DimensionlessModel
         from ..models.impact_counts import ImpactCounts
         from ..models.impact_map_row import ImpactMapRow
         from ..models.impact_map_stats import ImpactMapStats
@@ -166,6 +182,27 @@ class ImpactMapLineSummary:
 
         sink_fraction = _parse_sink_fraction(d.pop("sink_fraction", UNSET))
 
+        def _parse_dimensionless_model(
+            data: object,
+        ) -> DimensionlessModel | None | Unset:
+            if data is None:
+                return data
+            if isinstance(data, Unset):
+                return data
+            try:
+                if not isinstance(data, dict):
+                    raise TypeError()
+                dimensionless_model_type_1 = DimensionlessModel.from_dict(data)
+
+                return dimensionless_model_type_1
+            except (TypeError, ValueError, AttributeError, KeyError):
+                pass
+            return cast("DimensionlessModel | None | Unset", data)
+
+        dimensionless_model = _parse_dimensionless_model(
+            d.pop("dimensionless_model", UNSET)
+        )
+
         impact_map_line_summary = cls(
             x0=x0,
             v0=v0,
@@ -175,6 +212,7 @@ class ImpactMapLineSummary:
             rows=rows,
             attractors=attractors,
             sink_fraction=sink_fraction,
+            dimensionless_model=dimensionless_model,
         )
 
         impact_map_line_summary.additional_properties = d

@@ -11,8 +11,10 @@ from ..models.parameter_map_line_done_type import (
     ParameterMapLineDoneType,
     check_parameter_map_line_done_type,
 )
+from ..types import UNSET, Unset
 
 if TYPE_CHECKING:
+    from ..models.dimensionless_model import DimensionlessModel
     from ..models.impact_counts import ImpactCounts
     from ..models.motion_counts import MotionCounts
     from ..models.parameter_map_stats import ParameterMapStats
@@ -32,6 +34,7 @@ class ParameterMapLineDone:
         impacts (ImpactCounts): Number of grid nodes in each impact state.
         stats (ParameterMapStats): Work counters and wall time of a map.
         type_ (ParameterMapLineDoneType):
+        dimensionless_model (DimensionlessModel | None | Unset):
     """
 
     x_values: list[float]
@@ -40,9 +43,12 @@ class ParameterMapLineDone:
     impacts: ImpactCounts
     stats: ParameterMapStats
     type_: ParameterMapLineDoneType
+    dimensionless_model: DimensionlessModel | None | Unset = UNSET
     additional_properties: dict[str, Any] = _attrs_field(init=False, factory=dict)
 
     def to_dict(self) -> dict[str, Any]:
+        from ..models.dimensionless_model import DimensionlessModel
+
         x_values = self.x_values
 
         y_values = self.y_values
@@ -54,6 +60,14 @@ class ParameterMapLineDone:
         stats = self.stats.to_dict()
 
         type_: str = self.type_
+
+        dimensionless_model: dict[str, Any] | None | Unset
+        if isinstance(self.dimensionless_model, Unset):
+            dimensionless_model = UNSET
+        elif isinstance(self.dimensionless_model, DimensionlessModel):
+            dimensionless_model = self.dimensionless_model.to_dict()
+        else:
+            dimensionless_model = self.dimensionless_model
 
         field_dict: dict[str, Any] = {}
         field_dict.update(self.additional_properties)
@@ -67,11 +81,14 @@ class ParameterMapLineDone:
                 "type": type_,
             }
         )
+        if dimensionless_model is not UNSET:
+            field_dict["dimensionless_model"] = dimensionless_model
 
         return field_dict
 
     @classmethod
     def from_dict(cls, src_dict: Mapping[str, Any]) -> Self:
+        from ..models.dimensionless_model import DimensionlessModel
         from ..models.impact_counts import ImpactCounts
         from ..models.motion_counts import MotionCounts
         from ..models.parameter_map_stats import ParameterMapStats
@@ -89,6 +106,27 @@ class ParameterMapLineDone:
 
         type_ = check_parameter_map_line_done_type(d.pop("type"))
 
+        def _parse_dimensionless_model(
+            data: object,
+        ) -> DimensionlessModel | None | Unset:
+            if data is None:
+                return data
+            if isinstance(data, Unset):
+                return data
+            try:
+                if not isinstance(data, dict):
+                    raise TypeError()
+                dimensionless_model_type_1 = DimensionlessModel.from_dict(data)
+
+                return dimensionless_model_type_1
+            except (TypeError, ValueError, AttributeError, KeyError):
+                pass
+            return cast("DimensionlessModel | None | Unset", data)
+
+        dimensionless_model = _parse_dimensionless_model(
+            d.pop("dimensionless_model", UNSET)
+        )
+
         parameter_map_line_done = cls(
             x_values=x_values,
             y_values=y_values,
@@ -96,6 +134,7 @@ class ParameterMapLineDone:
             impacts=impacts,
             stats=stats,
             type_=type_,
+            dimensionless_model=dimensionless_model,
         )
 
         parameter_map_line_done.additional_properties = d

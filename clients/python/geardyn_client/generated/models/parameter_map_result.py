@@ -8,8 +8,10 @@ from attrs import define as _attrs_define
 from attrs import field as _attrs_field
 
 from ..models.sweep_parameter import SweepParameter, check_sweep_parameter
+from ..types import UNSET, Unset
 
 if TYPE_CHECKING:
+    from ..models.dimensionless_model import DimensionlessModel
     from ..models.impact_counts import ImpactCounts
     from ..models.motion_counts import MotionCounts
     from ..models.parameter_map_row import ParameterMapRow
@@ -32,6 +34,7 @@ class ParameterMapResult:
         x_parameter (SweepParameter): The parameter a sweep varies.
         y_parameter (SweepParameter): The parameter a sweep varies.
         rows (list[ParameterMapRow]): The rows in order of y.
+        dimensionless_model (DimensionlessModel | None | Unset):
     """
 
     x_values: list[float]
@@ -42,9 +45,12 @@ class ParameterMapResult:
     x_parameter: SweepParameter
     y_parameter: SweepParameter
     rows: list[ParameterMapRow]
+    dimensionless_model: DimensionlessModel | None | Unset = UNSET
     additional_properties: dict[str, Any] = _attrs_field(init=False, factory=dict)
 
     def to_dict(self) -> dict[str, Any]:
+        from ..models.dimensionless_model import DimensionlessModel
+
         x_values = self.x_values
 
         y_values = self.y_values
@@ -64,6 +70,14 @@ class ParameterMapResult:
             rows_item = rows_item_data.to_dict()
             rows.append(rows_item)
 
+        dimensionless_model: dict[str, Any] | None | Unset
+        if isinstance(self.dimensionless_model, Unset):
+            dimensionless_model = UNSET
+        elif isinstance(self.dimensionless_model, DimensionlessModel):
+            dimensionless_model = self.dimensionless_model.to_dict()
+        else:
+            dimensionless_model = self.dimensionless_model
+
         field_dict: dict[str, Any] = {}
         field_dict.update(self.additional_properties)
         field_dict.update(
@@ -78,11 +92,14 @@ class ParameterMapResult:
                 "rows": rows,
             }
         )
+        if dimensionless_model is not UNSET:
+            field_dict["dimensionless_model"] = dimensionless_model
 
         return field_dict
 
     @classmethod
     def from_dict(cls, src_dict: Mapping[str, Any]) -> Self:
+        from ..models.dimensionless_model import DimensionlessModel
         from ..models.impact_counts import ImpactCounts
         from ..models.motion_counts import MotionCounts
         from ..models.parameter_map_row import ParameterMapRow
@@ -110,6 +127,27 @@ class ParameterMapResult:
 
             rows.append(rows_item)
 
+        def _parse_dimensionless_model(
+            data: object,
+        ) -> DimensionlessModel | None | Unset:
+            if data is None:
+                return data
+            if isinstance(data, Unset):
+                return data
+            try:
+                if not isinstance(data, dict):
+                    raise TypeError()
+                dimensionless_model_type_1 = DimensionlessModel.from_dict(data)
+
+                return dimensionless_model_type_1
+            except (TypeError, ValueError, AttributeError, KeyError):
+                pass
+            return cast("DimensionlessModel | None | Unset", data)
+
+        dimensionless_model = _parse_dimensionless_model(
+            d.pop("dimensionless_model", UNSET)
+        )
+
         parameter_map_result = cls(
             x_values=x_values,
             y_values=y_values,
@@ -119,6 +157,7 @@ class ParameterMapResult:
             x_parameter=x_parameter,
             y_parameter=y_parameter,
             rows=rows,
+            dimensionless_model=dimensionless_model,
         )
 
         parameter_map_result.additional_properties = d

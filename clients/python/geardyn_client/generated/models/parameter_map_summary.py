@@ -7,7 +7,10 @@ from typing_extensions import Self
 from attrs import define as _attrs_define
 from attrs import field as _attrs_field
 
+from ..types import UNSET, Unset
+
 if TYPE_CHECKING:
+    from ..models.dimensionless_model import DimensionlessModel
     from ..models.impact_counts import ImpactCounts
     from ..models.motion_counts import MotionCounts
     from ..models.parameter_map_stats import ParameterMapStats
@@ -26,6 +29,7 @@ class ParameterMapSummary:
         motions (MotionCounts): Nodes per motion kind.
         impacts (ImpactCounts): Number of grid nodes in each impact state.
         stats (ParameterMapStats): Work counters and wall time of a map.
+        dimensionless_model (DimensionlessModel | None | Unset):
     """
 
     x_values: list[float]
@@ -33,9 +37,12 @@ class ParameterMapSummary:
     motions: MotionCounts
     impacts: ImpactCounts
     stats: ParameterMapStats
+    dimensionless_model: DimensionlessModel | None | Unset = UNSET
     additional_properties: dict[str, Any] = _attrs_field(init=False, factory=dict)
 
     def to_dict(self) -> dict[str, Any]:
+        from ..models.dimensionless_model import DimensionlessModel
+
         x_values = self.x_values
 
         y_values = self.y_values
@@ -45,6 +52,14 @@ class ParameterMapSummary:
         impacts = self.impacts.to_dict()
 
         stats = self.stats.to_dict()
+
+        dimensionless_model: dict[str, Any] | None | Unset
+        if isinstance(self.dimensionless_model, Unset):
+            dimensionless_model = UNSET
+        elif isinstance(self.dimensionless_model, DimensionlessModel):
+            dimensionless_model = self.dimensionless_model.to_dict()
+        else:
+            dimensionless_model = self.dimensionless_model
 
         field_dict: dict[str, Any] = {}
         field_dict.update(self.additional_properties)
@@ -57,11 +72,14 @@ class ParameterMapSummary:
                 "stats": stats,
             }
         )
+        if dimensionless_model is not UNSET:
+            field_dict["dimensionless_model"] = dimensionless_model
 
         return field_dict
 
     @classmethod
     def from_dict(cls, src_dict: Mapping[str, Any]) -> Self:
+        from ..models.dimensionless_model import DimensionlessModel
         from ..models.impact_counts import ImpactCounts
         from ..models.motion_counts import MotionCounts
         from ..models.parameter_map_stats import ParameterMapStats
@@ -77,12 +95,34 @@ class ParameterMapSummary:
 
         stats = ParameterMapStats.from_dict(d.pop("stats"))
 
+        def _parse_dimensionless_model(
+            data: object,
+        ) -> DimensionlessModel | None | Unset:
+            if data is None:
+                return data
+            if isinstance(data, Unset):
+                return data
+            try:
+                if not isinstance(data, dict):
+                    raise TypeError()
+                dimensionless_model_type_1 = DimensionlessModel.from_dict(data)
+
+                return dimensionless_model_type_1
+            except (TypeError, ValueError, AttributeError, KeyError):
+                pass
+            return cast("DimensionlessModel | None | Unset", data)
+
+        dimensionless_model = _parse_dimensionless_model(
+            d.pop("dimensionless_model", UNSET)
+        )
+
         parameter_map_summary = cls(
             x_values=x_values,
             y_values=y_values,
             motions=motions,
             impacts=impacts,
             stats=stats,
+            dimensionless_model=dimensionless_model,
         )
 
         parameter_map_summary.additional_properties = d
