@@ -740,9 +740,65 @@ fn every_figure() -> Vec<(&'static str, String)> {
         "period",
         caption,
     );
+    // A physical speed sweep both ways (a jump between the passes) with its ISO curve.
+    let points: Vec<frequency_response::ResponsePoint> = (0..20)
+        .map(|k| {
+            let up = k < 10;
+            let n = if up { k } else { 19 - k } as f64;
+            frequency_response::ResponsePoint {
+                value: 2000.0 + 1000.0 * n,
+                up,
+                dte_peak_to_peak_um: 5.0 + n + if up && n > 6.0 { 4.0 } else { 0.0 },
+                dte_rms_um: 1.5 + 0.3 * n,
+                dynamic_factor: 1.0 + 0.05 * n,
+                contact_loss_fraction: if n > 6.0 { 0.1 } else { 0.0 },
+            }
+        })
+        .collect();
+    let iso: Vec<(f64, f64)> = (0..50)
+        .map(|k| (2000.0 + 200.0 * k as f64, 1.0 + 0.002 * k as f64))
+        .collect();
+    let response =
+        frequency_response::frequency_response_svg(&frequency_response::FrequencyResponseFigure {
+            points: &points,
+            iso_curve: &iso,
+            x_label: "pinion speed n₁ (rpm)",
+            title: "Frequency response",
+            caption,
+        });
+    // The basins of an attractor search over the paper's box, four attractors.
+    let (nx, ny) = (8, 6);
+    let grid_states: Vec<[f64; 2]> = (0..nx * ny)
+        .map(|k| {
+            let (i, j) = ((k % nx) as f64, (k / nx) as f64);
+            [-2.0 + 4.0 * i / 7.0, -2.0 + 3.0 * j / 5.0]
+        })
+        .collect();
+    let of_state: Vec<usize> = (0..nx * ny).map(|k| k % 5).collect();
+    let sets = [[[1.0, -0.5]], [[0.5, 0.2]], [[-1.0, 0.4]], [[1.13, -0.32]]];
+    let found: Vec<basins::BasinAttractor> = sets
+        .iter()
+        .enumerate()
+        .map(|(k, p)| basins::BasinAttractor {
+            label: format!("{k}: period {}, single-sided, basin 0.25 ± 0.01", k + 1),
+            poincare: &p[..],
+        })
+        .collect();
+    let basins_of_search = basins::basins_svg(&basins::BasinsFigure {
+        x_range: [-2.0, 2.0],
+        v_range: [-2.0, 1.0],
+        grid: Some((nx, ny)),
+        states: &grid_states,
+        of_state: &of_state,
+        attractors: &found,
+        title: "Basins of attraction",
+        caption,
+    });
     vec![
         ("simulation", simulation),
         ("bifurcation", bifurcation),
+        ("frequency response", response),
+        ("attractor basins", basins_of_search),
         ("basins", basins),
         ("impact", impact),
         ("mesh stiffness", mesh),
