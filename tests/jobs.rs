@@ -1342,15 +1342,7 @@ async fn cancelling_the_first_of_two_identical_jobs_leaves_the_other_its_result(
     })
     .await;
     assert_eq!(j["status"], "running", "{j}");
-    let r = s
-        .client
-        .delete(s.url(&format!("/v1/jobs/{first}")))
-        .send()
-        .await
-        .unwrap();
-    assert_eq!(r.status(), 200);
-    let a = wait_for(&s.client, &s.base, &first, is_finished).await;
-    assert_eq!(a["status"], "cancelled", "{a}");
+    cancel_and_wait(&s, &first).await;
     let b = wait_for(&s.client, &s.base, &second, is_finished).await;
     assert_eq!(b["status"], "succeeded", "{b}");
     let (_, _, got) = job_result(&s, &second, "application/x-ndjson").await;
@@ -1361,11 +1353,23 @@ async fn cancelling_the_first_of_two_identical_jobs_leaves_the_other_its_result(
     // task in flight and 8 results waiting per pool thread (2 threads), see
     // jobs::scheduler::{WINDOW_PER_THREAD, REORDER_PER_THREAD}.
     let trajectories = work_done(&s).await.0;
-    let undelivered = 2 * (1 + 8);
     assert!(
-        (40..=40 + undelivered).contains(&trajectories),
+        (40..=40 + UNDELIVERED).contains(&trajectories),
         "{trajectories} trajectories for 40 points"
     );
+}
+
+/// Cancels job `id` (DELETE answers 200) and waits until it has stopped as cancelled.
+async fn cancel_and_wait(s: &Server, id: &str) {
+    let r = s
+        .client
+        .delete(s.url(&format!("/v1/jobs/{id}")))
+        .send()
+        .await
+        .unwrap();
+    assert_eq!(r.status(), 200);
+    let j = wait_for(&s.client, &s.base, id, is_finished).await;
+    assert_eq!(j["status"], "cancelled", "{j}");
 }
 
 /// The spec of the single-flight tests: long enough that the first job still runs while
@@ -1394,23 +1398,18 @@ async fn leader_and_follower(s: &Server, followed: u64) -> (String, String) {
 }
 
 /// Points computed more than once when a follower takes over: at most those the first had
-/// computed but not delivered (see the cancel test above).
-const UNDELIVERED: u64 = 2 * (1 + 8);
+/// computed but not delivered (see the cancel test above): a task in flight and the
+/// results waiting for reordering, per thread of the tests' two-thread pool.
+const UNDELIVERED: u64 = (2
+    * (geardyn::jobs::scheduler::WINDOW_PER_THREAD + geardyn::jobs::scheduler::REORDER_PER_THREAD))
+    as u64;
 
 #[tokio::test]
 async fn cancelling_a_follower_leaves_its_leader_computing_once() {
     let tmp = tempfile::tempdir().unwrap();
     let s = start(Some(tmp.path())).await;
     let (first, second) = leader_and_follower(&s, 5).await;
-    let r = s
-        .client
-        .delete(s.url(&format!("/v1/jobs/{second}")))
-        .send()
-        .await
-        .unwrap();
-    assert_eq!(r.status(), 200);
-    let b = wait_for(&s.client, &s.base, &second, is_finished).await;
-    assert_eq!(b["status"], "cancelled", "{b}");
+    cancel_and_wait(&s, &second).await;
     let a = wait_for(&s.client, &s.base, &first, is_finished).await;
     assert_eq!(a["status"], "succeeded", "{a}");
     assert_eq!(a["progress"], json!({"done": 40, "total": 40}));
