@@ -456,8 +456,11 @@ async fn handle(
         Ok::<_, JobError>(lines)
     });
     // Progress acks keep a long task from being redelivered while it computes.
-    let mut progress = tokio::time::interval((ack_wait / 3).max(Duration::from_millis(100)));
-    progress.tick().await;
+    // Its first tick a period from now. Not `tick().await` for the immediate first tick:
+    // the timer rounds deadlines up to its next millisecond, so awaiting that cost every
+    // task up to 1 ms (most of the per-task overhead measured before).
+    let period = (ack_wait / 3).max(Duration::from_millis(100));
+    let mut progress = tokio::time::interval_at(tokio::time::Instant::now() + period, period);
     let mut abandon = stop.abandon.clone();
     let result = loop {
         tokio::select! {
