@@ -50,14 +50,27 @@ fn wait_for_port(port: u16) {
     }
 }
 
+/// A `geardyn worker` of one thread. With `GEARDYN_BENCH_LOG_DIR` set, its log (task
+/// starts and ends, timestamped) goes to a file there, to see where a run's time goes.
 fn worker(url: &str) -> Proc {
+    static WORKERS: std::sync::atomic::AtomicUsize = std::sync::atomic::AtomicUsize::new(0);
+    let n = WORKERS.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
+    let log = std::env::var_os("GEARDYN_BENCH_LOG_DIR")
+        .map(|dir| std::fs::File::create(Path::new(&dir).join(format!("worker-{n}.log"))).unwrap());
     Proc(
         Command::new(env!("CARGO_BIN_EXE_geardyn"))
             .args(["worker", "--nats", url, "--threads", "1"])
             .args(["--addr", &format!("127.0.0.1:{}", free_port())])
-            .env("RUST_LOG", "warn")
+            .env(
+                "RUST_LOG",
+                if log.is_some() {
+                    "geardyn=info"
+                } else {
+                    "warn"
+                },
+            )
             .stdout(Stdio::null())
-            .stderr(Stdio::null())
+            .stderr(log.map_or_else(Stdio::null, Stdio::from))
             .spawn()
             .unwrap(),
     )
@@ -84,7 +97,25 @@ fn run(spec: &SweepSpec, pool: &rayon::ThreadPool, dispatcher: Option<&Arc<Dispa
     })
     .unwrap();
     assert_eq!(points, spec.total_points());
-    t0.elapsed().as_secs_f64()
+    let elapsed = t0.elapsed().as_secs_f64();
+    if std::env::var_os("GEARDYN_BENCH_LOG_DIR").is_some() {
+        // When the run ended (Unix seconds) and took, beside the workers' logs.
+        let end = std::time::SystemTime::now()
+            .duration_since(std::time::UNIX_EPOCH)
+            .unwrap()
+            .as_secs_f64();
+        let how = if dispatcher.is_some() {
+            "NATS"
+        } else {
+            "in-process"
+        };
+        println!(
+            "  run {how}: {} points from {:.3} to {end:.3} ({elapsed:.3} s)",
+            points,
+            end - elapsed
+        );
+    }
+    elapsed
 }
 
 /// Runs an attractor search; returns its wall time and the pool tasks it counted.
