@@ -15,6 +15,9 @@
 //! 4. A direct attractor search (4000 samples, 300 + 64 periods, the exact solver) and a
 //!    cell-mapping impact map (160 × 120 cells, 4-period images) on 2 workers × 1 thread
 //!    at the automatic chunk size against 2 in-process threads: throughput ratios.
+//!
+//! With `GEARDYN_BENCH_LOG_DIR=<dir>`, each worker's log (every task's start and end) goes
+//! to `<dir>/worker-<n>.log` and each sweep run prints when it started and ended.
 
 use std::ops::ControlFlow;
 use std::path::Path;
