@@ -455,14 +455,7 @@ async fn delete_cancels_a_running_job() {
         j["progress"]["done"].as_u64() >= Some(1)
     })
     .await;
-    let r = s
-        .client
-        .delete(s.url(&format!("/v1/jobs/{id}")))
-        .send()
-        .await
-        .unwrap();
-    assert_eq!(r.status(), 200);
-    assert_eq!(r.json::<Value>().await.unwrap()["status"], "cancelled");
+    assert_eq!(cancel(&s, &id).await["status"], "cancelled");
     // The job stops: its slot is released and its progress stays below the total.
     for _ in 0..3000 {
         if s.state.running_jobs() == 0 {
@@ -1359,8 +1352,8 @@ async fn cancelling_the_first_of_two_identical_jobs_leaves_the_other_its_result(
     );
 }
 
-/// Cancels job `id` (DELETE answers 200) and waits until it has stopped as cancelled.
-async fn cancel_and_wait(s: &Server, id: &str) {
+/// Cancels job `id`: DELETE answers 200; returns the job it answers with.
+async fn cancel(s: &Server, id: &str) -> Value {
     let r = s
         .client
         .delete(s.url(&format!("/v1/jobs/{id}")))
@@ -1368,6 +1361,12 @@ async fn cancel_and_wait(s: &Server, id: &str) {
         .await
         .unwrap();
     assert_eq!(r.status(), 200);
+    r.json().await.unwrap()
+}
+
+/// Cancels job `id` and waits until it has stopped as cancelled.
+async fn cancel_and_wait(s: &Server, id: &str) {
+    cancel(s, id).await;
     let j = wait_for(&s.client, &s.base, id, is_finished).await;
     assert_eq!(j["status"], "cancelled", "{j}");
 }
